@@ -224,9 +224,10 @@ def save_figure(fig: Figure, name: str) -> Path:
     """
     if not name or "/" in name or name.startswith("."):
         raise ValueError(f"name={name!r} must be a plain file stem such as 'fig1_mechanism'")
-    path = figures_dir() / f"{name}.png"
-    fig.savefig(path, dpi=100, metadata={"Software": None})
-    from .provenance import record
+    from .provenance import record, staged_path
 
+    path = figures_dir() / f"{name}.png"
+    # In a notebook run the file lands in place only when the run finishes (provenance).
+    fig.savefig(staged_path(path), dpi=100, metadata={"Software": None})
     record(name, path)
     return path

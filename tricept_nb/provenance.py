@@ -3,27 +3,105 @@
 A notebook calls :func:`set_context` once its parameters are validated;
 :func:`tricept_nb.figures.save_figure` then records every figure it writes in
 ``build/figures/manifest.json``.
+
+What the manifest guarantees:
+
+- **Only runs that finish write it.** Inside a notebook kernel (papermill, nbval, Jupyter), a
+  figure is written to a staging folder and its entry kept in memory; both are moved into place
+  when the kernel exits, and only if no cell raised since :func:`set_context`. A run that fails
+  leaves the figures and the manifest of the last good run untouched. Outside a kernel (a
+  script, a test) each figure is recorded at once; :func:`finish` commits explicitly.
+- **Safe under concurrent writers.** Every update is a read-modify-write under a file lock
+  (``fcntl``), written to a temporary file of its own and renamed into place: two chapters run
+  at once (``make -j2``) keep every entry of both.
+- **Strict JSON.** Parameters must be JSON values; NaN and infinities are refused (they are
+  not JSON). A manifest that does not parse is set aside as ``manifest.json.corrupt`` with a
+  warning and rebuilt, instead of failing every later ``save_figure``.
 """
 
 from __future__ import annotations
 
+import atexit
+import fcntl
 import hashlib
 import json
+import os
+import shutil
 import subprocess
+import tempfile
+import warnings
+from contextlib import contextmanager
 from pathlib import Path
 
 from .paths import figures_dir
 
-__all__ = ["set_context", "current_context", "record", "read_manifest", "commit"]
+__all__ = ["set_context", "current_context", "record", "read_manifest", "commit", "staged_path",
+           "finish", "discard"]
 
 _CONTEXT: dict = {"notebook": None, "parameters": {}}
+# The run in a kernel: figures staged but not yet committed, and whether a cell failed.
+_RUN: dict = {"pending": {}, "failed": False, "hooked": False, "staging": None}
+
+
+def _kernel():
+    # The IPython kernel this code runs in, or None (a plain interpreter, pytest).
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return None
+    shell = get_ipython()
+    return shell if shell is not None and getattr(shell, "kernel", None) is not None else None
+
+
+def _after_cell(result) -> None:
+    if not result.success:
+        _RUN["failed"] = True
+
+
+def _hook(shell) -> None:
+    if not _RUN["hooked"]:
+        shell.events.register("post_run_cell", _after_cell)
+        atexit.register(finish)
+        _RUN["hooked"] = True
+
+
+def _json_parameters(parameters) -> dict:
+    if not isinstance(parameters, dict):
+        raise TypeError(f"parameters={parameters!r} must be a dict of JSON values")
+    for key, value in parameters.items():
+        if not isinstance(key, str):
+            raise TypeError(f"parameter name {key!r} must be a str")
+        try:
+            json.dumps(value, allow_nan=False)
+        except ValueError as exc:
+            raise ValueError(f"parameter {key}={value!r} is not finite: the manifest is strict "
+                             "JSON, which has no NaN or infinity") from exc
+        except TypeError as exc:
+            raise TypeError(f"parameter {key}={value!r} is not a JSON value: {exc}") from exc
+    return json.loads(json.dumps(parameters, allow_nan=False))
 
 
 def set_context(notebook: str, parameters: dict) -> None:
-    """Declare the notebook (e.g. ``"03_mlp"``) and parameters that the next figures come from."""
-    json.dumps(parameters)  # must be JSON-serializable, so the manifest can hold it
+    """Declare the notebook (e.g. ``"03_mlp"``) and parameters that the next figures come from.
+
+    In a kernel this starts a run: figures staged by an earlier run that failed are dropped.
+
+    Raises
+    ------
+    TypeError
+        If ``notebook`` is not a str or a parameter is not a JSON value.
+    ValueError
+        If a parameter is NaN or infinite.
+    """
+    if not isinstance(notebook, str) or not notebook or "/" in notebook:
+        raise TypeError(f"notebook={notebook!r} must be a chapter name such as '03_mlp'")
+    parameters = _json_parameters(parameters)
     _CONTEXT["notebook"] = notebook
-    _CONTEXT["parameters"] = dict(parameters)
+    _CONTEXT["parameters"] = parameters
+    shell = _kernel()
+    if shell is not None:
+        _hook(shell)
+        discard()
 
 
 def current_context() -> dict:
@@ -42,25 +120,128 @@ def commit() -> str:
         return "unknown"
 
 
+def staged_path(path: Path) -> Path:
+    """Where to write the figure whose final place is ``path``: ``path`` itself outside a
+    kernel; in a kernel, a staging folder whose files :func:`finish` moves into place."""
+    path = Path(path)
+    if _kernel() is None:
+        return path
+    if _RUN["staging"] is None or not Path(_RUN["staging"]).exists():
+        _RUN["staging"] = tempfile.mkdtemp(prefix=".staging-", dir=path.parent)
+    return Path(_RUN["staging"]) / path.name
+
+
+@contextmanager
+def _locked(manifest_path: Path):
+    with open(manifest_path.with_name(manifest_path.name + ".lock"), "a+b") as fh:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
+
+
+def _read(path: Path) -> dict:
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        return {}
+    try:
+        manifest = json.loads(text, parse_constant=_refuse_constant)
+        if not isinstance(manifest, dict):
+            raise ValueError("not a JSON object")
+        return manifest
+    except ValueError as exc:
+        warnings.warn(f"{path.name} is corrupt ({exc}); set aside as {path.name}.corrupt and "
+                      "rebuilt from the figures recorded from now on", stacklevel=3)
+        os.replace(path, path.with_name(path.name + ".corrupt"))
+        return {}
+
+
+def _refuse_constant(name: str):
+    raise ValueError(f"{name} is not JSON")
+
+
+def _write(path: Path, manifest: dict) -> None:
+    text = json.dumps(dict(sorted(manifest.items())), indent=2, allow_nan=False) + "\n"
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".manifest.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.chmod(tmp, 0o644)  # mkstemp creates it private
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _update(manifest_path: Path, entries: dict, moves: list[tuple[Path, Path]]) -> None:
+    with _locked(manifest_path):
+        manifest = _read(manifest_path)
+        for src, dst in moves:
+            os.replace(src, dst)
+        manifest.update(entries)
+        _write(manifest_path, manifest)
+
+
 def record(name: str, path: Path) -> dict:
-    """Add or replace the manifest entry of figure ``name`` written to ``path``."""
-    manifest_path = figures_dir() / "manifest.json"
-    manifest = read_manifest()
+    """Add or replace the manifest entry of figure ``name`` whose final place is ``path``.
+
+    The figure itself is read from :func:`staged_path` of ``path``. Outside a kernel the
+    manifest is updated at once; in a kernel, when the run finishes.
+    """
+    path = Path(path)
+    written = staged_path(path)
     entry = {
         "file": path.name,
         "notebook": f"notebooks/{_CONTEXT['notebook']}.ipynb" if _CONTEXT["notebook"] else None,
         "parameters": _CONTEXT["parameters"],
         "commit": commit(),
-        "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+        "sha256": hashlib.sha256(written.read_bytes()).hexdigest(),
     }
-    manifest[name] = entry
-    tmp = manifest_path.with_suffix(f".{name}.tmp")
-    tmp.write_text(json.dumps(dict(sorted(manifest.items())), indent=2) + "\n")
-    tmp.replace(manifest_path)
+    manifest_path = path.parent / "manifest.json"
+    if written == path:
+        _update(manifest_path, {name: entry}, [])
+    else:
+        _RUN["pending"][name] = (manifest_path, written, path, entry)
     return entry
 
 
+def finish() -> int:
+    """Commit the figures staged by this kernel's run, unless a cell failed; return how many.
+
+    Called when the kernel exits; a run that failed is discarded instead.
+    """
+    if _RUN["failed"]:
+        discard()
+        return 0
+    pending, _RUN["pending"] = _RUN["pending"], {}
+    by_manifest: dict[Path, tuple[dict, list]] = {}
+    for name, (manifest_path, written, path, entry) in pending.items():
+        entries, moves = by_manifest.setdefault(manifest_path, ({}, []))
+        entries[name] = entry
+        moves.append((written, path))
+    for manifest_path, (entries, moves) in by_manifest.items():
+        _update(manifest_path, entries, moves)
+    _drop_staging()
+    return len(pending)
+
+
+def discard() -> None:
+    """Forget the figures staged by this run (a failed run), and start afresh."""
+    _RUN["pending"] = {}
+    _RUN["failed"] = False
+    _drop_staging()
+
+
+def _drop_staging() -> None:
+    if _RUN["staging"] is not None:
+        shutil.rmtree(_RUN["staging"], ignore_errors=True)
+        _RUN["staging"] = None
+
+
 def read_manifest() -> dict:
-    """``build/figures/manifest.json`` as a dict (empty if none yet)."""
+    """``build/figures/manifest.json`` as a dict (empty if none yet, or if it is corrupt)."""
     path = figures_dir() / "manifest.json"
-    return json.loads(path.read_text()) if path.exists() else {}
+    with _locked(path):
+        return _read(path)
