@@ -18,3 +18,4 @@ parts:
     chapters:
       - file: chapters/10_report
       - file: references
+      - file: api

@@ -1,0 +1,330 @@
+"""The built book as a reader sees it: every page loaded in headless Chromium, offline.
+
+Run by `make test` after the book is built (``pytest tests/browser_check.py``). Each page of
+``book/_build/html`` is opened from disk at 1280 px and fails on a MathJax error, a JavaScript
+exception or console error, a request that leaves the machine, an image that does not load, a
+display equation or table cut off without a way to scroll to it, and, on the reproduction
+report, a verdict cell that is not on screen. A full-page screenshot of every page goes to
+``build/screenshots/``. Chromium is driven over the DevTools protocol on a pipe, so nothing but
+the browser itself is needed; without one, the checks are skipped with a message saying how to
+get them.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import select
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "book" / "_build" / "html"
+SHOTS = ROOT / "build" / "screenshots"
+WIDTH, HEIGHT = 1280, 900
+INSTALL_HINT = "install Chromium (Debian: apt-get install chromium) or set CHROMIUM=/path/to/chromium"
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--disable-extensions", "--disable-default-apps", "--mute-audio", "--hide-scrollbars",
+         f"--window-size={WIDTH},{HEIGHT}", "--remote-debugging-pipe"]
+LOCAL_SCHEMES = ("file:", "data:", "blob:", "about:", "chrome-error:")
+
+
+def find_chromium() -> str | None:
+    """The Chromium binary: ``$CHROMIUM``, else the first of the usual names on PATH."""
+    named = os.environ.get("CHROMIUM")
+    if named:
+        return shutil.which(named) or (named if os.access(named, os.X_OK) else None)
+    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+        if shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+class Browser:
+    """Headless Chromium and its DevTools protocol on fds 3 (commands) and 4 (replies)."""
+
+    def __init__(self, binary: str, profile: Path, log: Path):
+        cmd_r, self._cmd_w = os.pipe()
+        self._out_r, out_w = os.pipe()
+        self.pid = os.posix_spawn(
+            binary, [binary, *FLAGS, f"--user-data-dir={profile}", "about:blank"], dict(os.environ),
+            file_actions=[(os.POSIX_SPAWN_DUP2, cmd_r, 3), (os.POSIX_SPAWN_DUP2, out_w, 4),
+                          (os.POSIX_SPAWN_OPEN, 0, os.devnull, os.O_RDONLY, 0),
+                          (os.POSIX_SPAWN_OPEN, 1, str(log), os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644),
+                          (os.POSIX_SPAWN_DUP2, 1, 2)],
+        )
+        os.close(cmd_r)
+        os.close(out_w)
+        self._buf = b""
+        self._next = 0
+        self.events: list[dict] = []
+
+    def _receive(self, deadline: float) -> dict:
+        while b"\0" not in self._buf:
+            ready, _, _ = select.select([self._out_r], [], [], max(0.0, deadline - time.monotonic()))
+            if not ready:
+                raise TimeoutError("Chromium did not answer")
+            chunk = os.read(self._out_r, 1 << 20)
+            if not chunk:
+                raise RuntimeError("Chromium exited")
+            self._buf += chunk
+        msg, self._buf = self._buf.split(b"\0", 1)
+        return json.loads(msg)
+
+    def send(self, method: str, params: dict | None = None, session: str | None = None, timeout: float = 60):
+        self._next += 1
+        msg = {"id": self._next, "method": method, "params": params or {}}
+        if session:
+            msg["sessionId"] = session
+        os.write(self._cmd_w, json.dumps(msg).encode() + b"\0")
+        deadline = time.monotonic() + timeout
+        while True:
+            reply = self._receive(deadline)
+            if reply.get("id") == self._next:
+                if "error" in reply:
+                    raise RuntimeError(f"{method}: {reply['error']}")
+                return reply.get("result", {})
+            self.events.append(reply)
+
+    def wait_for(self, method: str, timeout: float = 60) -> dict:
+        deadline = time.monotonic() + timeout
+        for k, event in enumerate(self.events):
+            if event.get("method") == method:
+                return self.events.pop(k)
+        while True:
+            event = self._receive(deadline)
+            if event.get("method") == method:
+                return event
+            self.events.append(event)
+
+    def close(self):
+        try:
+            self.send("Browser.close", timeout=5)
+        except (RuntimeError, TimeoutError, OSError):
+            pass
+        for _ in range(50):
+            if os.waitpid(self.pid, os.WNOHANG)[0]:
+                break
+            time.sleep(0.1)
+        else:
+            os.kill(self.pid, 9)
+            os.waitpid(self.pid, 0)
+        os.close(self._cmd_w)
+        os.close(self._out_r)
+
+
+# Waits for MathJax and the fonts, then measures what a reader sees.
+SETTLE = """(async () => {
+  if (window.MathJax && MathJax.startup && MathJax.startup.promise) { await MathJax.startup.promise; }
+  await document.fonts.ready;
+  await new Promise(r => requestAnimationFrame(() => setTimeout(r, 50)));
+  return true;
+})()"""
+
+INSPECT = r"""(() => {
+  const out = {merror: [], images: [], clipped: [], verdict: null, wide: []};
+  document.querySelectorAll('mjx-merror').forEach(e =>
+    out.merror.push((e.getAttribute('data-mjx-error') || e.textContent).slice(0, 160)));
+  document.querySelectorAll('img').forEach(i => {
+    if (!i.complete || i.naturalWidth === 0) out.images.push(i.getAttribute('src'));
+  });
+  const article = document.querySelector('article.bd-article') || document.querySelector('main') || document.body;
+  const col = article.getBoundingClientRect();
+  const colRight = Math.min(col.right, window.innerWidth);
+  // The nearest ancestor that scrolls (or hides) horizontally.
+  function box(el) {
+    for (let p = el.parentElement; p && p !== article && p !== document.body; p = p.parentElement) {
+      const o = getComputedStyle(p).overflowX;
+      if (o === 'auto' || o === 'scroll') return {el: p, scrolls: true};
+      if (o === 'hidden' || o === 'clip') return {el: p, scrolls: false};
+    }
+    return null;
+  }
+  function describe(el) {
+    return (el.getAttribute('data-check-label') || el.textContent || '').replace(/\s+/g, ' ').trim().slice(0, 70);
+  }
+  function check(el, what) {
+    const r = el.getBoundingClientRect();
+    if (r.width === 0 || r.height === 0) return;
+    const b = box(el);
+    let left = col.left, right = colRight, scrolls = false;
+    if (b) {
+      const br = b.el.getBoundingClientRect();
+      // A scroll box must itself fit the column; inside it, only what lies left of it is unreachable.
+      if (br.left < col.left - 1 || br.right > colRight + 1)
+        out.clipped.push({what: what + ' (its scroll box)', text: describe(el), left: br.left, right: br.right});
+      left = br.left; right = br.right; scrolls = b.scrolls;
+    }
+    if (r.left < left - 1 || (!scrolls && r.right > right + 1))
+      out.clipped.push({what, text: describe(el), left: Math.round(r.left), right: Math.round(r.right),
+                        column: [Math.round(left), Math.round(right)]});
+    else if (scrolls && r.right > right + 1)
+      out.wide.push({what, text: describe(el), width: Math.round(r.width)});
+  }
+  document.querySelectorAll('mjx-container[display="true"]').forEach(c => {
+    const m = c.querySelector('mjx-math') || c;
+    check(m, 'display equation');
+    c.querySelectorAll('mjx-mlabeledtr mjx-mtd:first-child, mjx-labels').forEach(l => check(l, 'equation number'));
+  });
+  document.querySelectorAll('article table').forEach(t => check(t, 'table'));
+  document.querySelectorAll('article img').forEach(i => check(i, 'image'));
+  document.querySelectorAll('article pre').forEach(p => {
+    if (p.scrollWidth > p.clientWidth + 1) out.wide.push({what: 'code block', text: describe(p), width: p.scrollWidth});
+    check(p, 'code block');
+  });
+  // The reproduction report: every verdict cell on screen at this width, without scrolling.
+  const verdicts = [];
+  document.querySelectorAll('article table').forEach(t => {
+    const head = [...t.querySelectorAll('thead th')].map(th => th.textContent.trim().toLowerCase());
+    const k = head.indexOf('verdict');
+    if (k < 0) return;
+    verdicts.push(t.querySelector('thead tr').children[k]);
+    t.querySelectorAll('tbody tr').forEach(tr => { if (tr.children[k]) verdicts.push(tr.children[k]); });
+  });
+  if (verdicts.length) {
+    const hidden = verdicts.filter(v => {
+      const r = v.getBoundingClientRect();
+      let right = colRight;
+      const b = box(v);
+      if (b) right = Math.min(right, b.el.getBoundingClientRect().right);
+      return r.width === 0 || r.left < col.left - 1 || r.right > right + 1;
+    });
+    out.verdict = {cells: verdicts.length, hidden: hidden.length,
+                   first_hidden: hidden.slice(0, 3).map(v => v.textContent.trim().slice(0, 40))};
+  }
+  out.height = Math.ceil(document.documentElement.scrollHeight);
+  return JSON.stringify(out);
+})()"""
+
+
+def _problems(events: list[dict]) -> dict:
+    found = {"js": [], "console": [], "remote": [], "failed": []}
+    for e in events:
+        method, p = e.get("method"), e.get("params", {})
+        if method == "Runtime.exceptionThrown":
+            d = p["exceptionDetails"]
+            found["js"].append((d.get("exception", {}).get("description") or d.get("text", "")).splitlines()[0])
+        elif method == "Runtime.consoleAPICalled" and p["type"] in ("error", "assert", "warning"):
+            found["console"].append(f"{p['type']}: " + " ".join(
+                str(a.get("value", a.get("description", ""))) for a in p["args"])[:200])
+        elif method == "Log.entryAdded" and p["entry"]["level"] in ("error", "warning"):
+            found["console"].append(f"{p['entry']['level']}: {p['entry']['text'][:200]}")
+        elif method == "Network.requestWillBeSent" and not p["request"]["url"].startswith(LOCAL_SCHEMES):
+            found["remote"].append(p["request"]["url"])
+        elif method == "Network.loadingFailed" and not p.get("canceled"):
+            found["failed"].append(f"{p.get('errorText')} ({p.get('type')})")
+    return found
+
+
+def inspect_book(binary: str, pages: list[Path], shots: Path = SHOTS) -> dict[str, dict]:
+    """Load each page, wait for MathJax, and return what was found on it, by page."""
+    shots.mkdir(parents=True, exist_ok=True)
+    results = {}
+    with tempfile.TemporaryDirectory(prefix="tricept-chromium-") as profile:
+        browser = Browser(binary, Path(profile), shots / "chromium.log")
+        try:
+            target = browser.send("Target.createTarget", {"url": "about:blank"})["targetId"]
+            session = browser.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
+            for domain in ("Page", "Runtime", "Log", "Network"):
+                browser.send(f"{domain}.enable", session=session)
+            browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": HEIGHT,
+                         "deviceScaleFactor": 1, "mobile": False}, session=session)
+            for page in pages:
+                name = str(page.relative_to(HTML))
+                browser.events.clear()
+                browser.send("Page.navigate", {"url": page.as_uri()}, session=session)
+                browser.wait_for("Page.loadEventFired")
+                browser.send("Runtime.evaluate", {"expression": SETTLE, "awaitPromise": True}, session=session)
+                seen = json.loads(browser.send("Runtime.evaluate", {"expression": INSPECT, "returnByValue": True},
+                                               session=session)["result"]["value"])
+                # A viewport as tall as the page: captureBeyondViewport shifts this theme's layout.
+                browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": min(seen["height"], 16000),
+                             "deviceScaleFactor": 1, "mobile": False}, session=session)
+                shot = browser.send("Page.captureScreenshot", {"format": "png"}, session=session)
+                browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": HEIGHT,
+                             "deviceScaleFactor": 1, "mobile": False}, session=session)
+                (shots / (name.replace("/", "__").removesuffix(".html") + ".png")).write_bytes(
+                    base64.b64decode(shot["data"]))
+                # Events that arrived after the page settled belong to it too.
+                browser.send("Runtime.evaluate", {"expression": "1"}, session=session)
+                seen.update(_problems(browser.events))
+                results[name] = seen
+        finally:
+            browser.close()
+    return results
+
+
+BINARY = find_chromium()
+
+
+def _is_redirect(page: Path) -> bool:
+    return 'http-equiv="Refresh"' in page.read_text(encoding="utf-8")[:500]
+
+
+# index.html only redirects to the intro.
+PAGES = sorted(p for p in HTML.rglob("*.html")
+               if "_static" not in p.parts and "_sources" not in p.parts and not _is_redirect(p))
+
+
+@pytest.fixture(scope="module")
+def seen():
+    if BINARY is None:
+        pytest.skip(f"browser checks skipped: no Chromium found; {INSTALL_HINT}")
+    if not PAGES:
+        pytest.fail("no book: run `make book` first")
+    return inspect_book(BINARY, PAGES)
+
+
+def _ids(page: Path) -> str:
+    return str(page.relative_to(HTML))
+
+
+@pytest.mark.parametrize("page", PAGES, ids=_ids)
+def test_every_equation_is_typeset(seen, page):
+    assert seen[_ids(page)]["merror"] == []
+
+
+@pytest.mark.parametrize("page", PAGES, ids=_ids)
+def test_no_javascript_errors(seen, page):
+    found = seen[_ids(page)]
+    assert found["js"] == [] and found["console"] == [], found["js"] + found["console"]
+
+
+@pytest.mark.parametrize("page", PAGES, ids=_ids)
+def test_nothing_leaves_the_machine(seen, page):
+    found = seen[_ids(page)]
+    assert found["remote"] == [] and found["failed"] == [], found["remote"] + found["failed"]
+
+
+@pytest.mark.parametrize("page", PAGES, ids=_ids)
+def test_every_image_loads(seen, page):
+    assert seen[_ids(page)]["images"] == []
+
+
+@pytest.mark.parametrize("page", PAGES, ids=_ids)
+def test_nothing_is_cut_off(seen, page):
+    assert seen[_ids(page)]["clipped"] == []
+
+
+def test_the_verdicts_are_on_screen(seen):
+    report = seen["chapters/10_report.html"]["verdict"]
+    assert report is not None and report["cells"] > 50, report
+    assert report["hidden"] == 0, report
+
+
+def test_a_screenshot_of_every_page(seen):
+    for page in PAGES:
+        assert (SHOTS / (_ids(page).replace("/", "__").removesuffix(".html") + ".png")).stat().st_size > 10_000
+
+
+if __name__ == "__main__":
+    # `python tests/browser_check.py`: every finding, by page, as JSON (for a quick look).
+    if BINARY is None:
+        raise SystemExit(f"no Chromium found; {INSTALL_HINT}")
+    print(json.dumps(inspect_book(BINARY, PAGES), indent=1, ensure_ascii=False))
