@@ -47,7 +47,7 @@ def test_frozen_durations_are_the_fit():
 def test_other_sample_counts_and_bad_counts():
     t = tr.paper_trajectory(1000)
     assert t.poses.shape == (1000, 3)
-    with pytest.raises(ValueError, match="n_samples=0 must be an integer >= 31"):
+    with pytest.raises(ValueError, match=r"n_samples=0 is outside the allowed range \[31, "):
         tr.paper_trajectory(0)
     with pytest.raises(ValueError, match="n_samples=2.5"):
         tr.paper_trajectory(2.5)

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .validation import check_real
+
 __all__ = ["TriceptGeometry", "PASSIVE_LEG_MODELS", "PRESETS", "check_passive_leg"]
 
 #: Names accepted by :meth:`TriceptGeometry.preset`.
@@ -20,7 +22,7 @@ PASSIVE_LEG_MODELS = ("fixed", "rotating")
 
 def check_passive_leg(passive_leg: str) -> str:
     """Return ``passive_leg`` if it names a known model, else raise ``ValueError``."""
-    if passive_leg not in PASSIVE_LEG_MODELS:
+    if not isinstance(passive_leg, str) or passive_leg not in PASSIVE_LEG_MODELS:
         raise ValueError(
             f"passive_leg={passive_leg!r} is not a known model; choose one of {PASSIVE_LEG_MODELS}"
         )
@@ -56,12 +58,7 @@ class TriceptGeometry:
 
     def __post_init__(self) -> None:
         for name in ("a", "b", "d"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)):
-                raise ValueError(f"{name}={value!r} must be a real number in mm")
-            if not math.isfinite(value):
-                raise ValueError(f"{name}={value!r} must be finite")
-            object.__setattr__(self, name, float(value))
+            object.__setattr__(self, name, check_real(getattr(self, name), name))
         for name in ("a", "b"):
             if getattr(self, name) <= 0:
                 raise ValueError(
@@ -110,8 +107,8 @@ class TriceptGeometry:
     @classmethod
     def preset(cls, name: str) -> TriceptGeometry:
         """A preset by name: one of :data:`PRESETS`."""
-        if name not in PRESETS:
-            raise ValueError(f"unknown geometry preset {name!r}; choose one of {sorted(PRESETS)}")
+        if not isinstance(name, str) or name not in PRESETS:
+            raise ValueError(f"unknown geometry preset {name!r}: name={name!r} must be one of {sorted(PRESETS)}")
         return getattr(cls, name)()
 
     @property

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import TriceptGeometry, check_passive_leg
+from .validation import check_array, check_count, check_geometry, check_numbers, check_real
 
 __all__ = [
     "ANGLE_LIMIT",
@@ -32,30 +33,26 @@ ANGLE_LIMIT = math.pi / 2
 _NAMES = ("theta", "psi", "c")
 
 
-def _as_rows(x, name: str, columns: tuple[str, str, str]) -> tuple[np.ndarray, bool]:
-    arr = np.asarray(x, dtype=float)
-    single = arr.ndim == 1
-    if single:
-        arr = arr[np.newaxis, :]
-    if arr.ndim != 2 or arr.shape[1] != 3:
-        raise ValueError(
-            f"{name} must have shape (n_samples, 3) with columns {columns}, got shape "
-            f"{np.shape(x)}"
-        )
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        row, col = np.argwhere(bad)[0]
-        raise ValueError(f"{name}[{row}, {col}] ({columns[col]}) = {arr[row, col]} is not finite")
-    return arr, single
+#: Column names a DataFrame of poses may carry (matched by name, in any order).
+_POSE_ALIASES = (("theta_rad", "psi_rad", "c_mm"),)
+_LEG_NAMES = ("q1", "q2", "q3")
+_LEG_ALIASES = (("q1_mm", "q2_mm", "q3_mm"),)
 
 
-def check_poses(poses) -> np.ndarray:
+def _as_rows(x, name: str, columns: tuple[str, str, str], aliases=()) -> np.ndarray:
+    return check_array(x, name, ncols=3, columns=columns, aliases=aliases, allow_single=True)
+
+
+def check_poses(poses, name: str = "poses") -> np.ndarray:
     """Validate poses and return them as a float array of shape (n_samples, 3).
 
     Parameters
     ----------
     poses : array-like, shape (n_samples, 3) or (3,)
-        Columns θ [rad], ψ [rad], c [mm].
+        Columns θ [rad], ψ [rad], c [mm]. A DataFrame is read by column name
+        (``theta, psi, c`` or ``theta_rad, psi_rad, c_mm``), never by position.
+    name : str
+        The parameter's name in error messages.
 
     Raises
     ------
@@ -63,19 +60,19 @@ def check_poses(poses) -> np.ndarray:
         On a wrong shape, a NaN or infinity, ``|θ|`` or ``|ψ|`` ≥ π/2, or ``c`` ≤ 0; the
         message names the row, the value and the allowed range.
     """
-    arr, _ = _as_rows(poses, "poses", _NAMES)
+    arr = _as_rows(poses, name, _NAMES, _POSE_ALIASES)
     for col in (0, 1):
         out = np.abs(arr[:, col]) >= ANGLE_LIMIT
         if out.any():
             row = int(np.flatnonzero(out)[0])
             raise ValueError(
-                f"poses[{row}] has {_NAMES[col]} = {arr[row, col]} rad, outside the allowed range "
+                f"{name}[{row}] has {_NAMES[col]} = {arr[row, col]} rad, outside the allowed range "
                 f"(-{ANGLE_LIMIT:.6f}, {ANGLE_LIMIT:.6f})"
             )
     out = arr[:, 2] <= 0
     if out.any():
         row = int(np.flatnonzero(out)[0])
-        raise ValueError(f"poses[{row}] has c = {arr[row, 2]} mm; the passive leg needs c > 0")
+        raise ValueError(f"{name}[{row}] has c = {arr[row, 2]} mm; the passive leg needs c > 0")
     return arr
 
 
@@ -91,7 +88,8 @@ def check_leg_lengths(q, geometry: TriceptGeometry) -> np.ndarray:
     ValueError
         On a wrong shape, a non-finite value, or a triple that violates either condition.
     """
-    arr, _ = _as_rows(q, "q", ("q1", "q2", "q3"))
+    geometry = check_geometry(geometry)
+    arr = _as_rows(q, "q", _LEG_NAMES, _LEG_ALIASES)
     bad = arr <= 0
     if bad.any():
         row, col = np.argwhere(bad)[0]
@@ -124,8 +122,12 @@ def rotation_from_angles(theta, psi) -> np.ndarray:
     -------
     R : ndarray, shape (n_samples, 3, 3)
     """
-    theta = np.asarray(theta, dtype=float)
-    psi = np.asarray(psi, dtype=float)
+    theta = check_numbers(theta, "theta")
+    psi = check_numbers(psi, "psi")
+    try:
+        np.broadcast_shapes(theta.shape, psi.shape)
+    except ValueError:
+        raise ValueError(f"theta of shape {theta.shape} and psi of shape {psi.shape} do not broadcast") from None
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
     zero = np.zeros_like(ct)
     return np.stack(
@@ -192,6 +194,7 @@ def joint_positions(
         ``A[n, i]`` is joint ``i`` of sample ``n`` [mm].
     """
     check_passive_leg(passive_leg)
+    geometry = check_geometry(geometry)
     x = check_poses(poses)
     rot = rotation_from_angles(x[:, 0], x[:, 1])
     local = _local_points(x[:, 2], geometry, passive_leg)
@@ -226,8 +229,9 @@ def inverse_kinematics(
     ValueError
         On poses that :func:`check_poses` rejects.
     """
-    single = np.ndim(poses) == 1
-    diff = joint_positions(poses, geometry, passive_leg=passive_leg) - geometry.base_points()
+    x = check_poses(poses)
+    single = np.ndim(poses) == 1 and x.shape[0] == 1
+    diff = joint_positions(x, geometry, passive_leg=passive_leg) - check_geometry(geometry).base_points()
     q = np.sqrt(np.einsum("nij,nij->ni", diff, diff))
     return q[0] if single else q
 
@@ -250,6 +254,7 @@ def jacobian(poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed") ->
         ``J[n, i, k] = ∂q_i/∂x_k``; columns in mm/rad, mm/rad, mm/mm.
     """
     check_passive_leg(passive_leg)
+    geometry = check_geometry(geometry)
     x = check_poses(poses)
     rot = rotation_from_angles(x[:, 0], x[:, 1])
     d_theta, d_psi = _rotation_derivatives(x[:, 0], x[:, 1])
@@ -365,13 +370,14 @@ def forward_kinematics(
     """
     check_passive_leg(passive_leg)
     target = check_leg_lengths(q, geometry)
-    if not (tol > 0 and math.isfinite(tol)):
-        raise ValueError(f"tol={tol!r} must be a positive finite number of mm")
-    if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-        raise ValueError(f"max_iter={max_iter!r} must be an integer >= 1")
+    tol = check_real(tol, "tol", minimum=0.0, exclusive_minimum=True)
+    max_iter = check_count(max_iter, "max_iter", maximum=100_000)
     n = target.shape[0]
     if initial is not None:
-        x0 = np.array(np.broadcast_to(check_poses(initial), (n, 3)), dtype=float)
+        start = check_poses(initial, "initial")
+        if start.shape[0] not in (1, n):
+            raise ValueError(f"initial has {start.shape[0]} rows; it needs 1 or {n} (one per row of q)")
+        x0 = np.array(np.broadcast_to(start, (n, 3)), dtype=float)
         return _newton(target, x0, geometry, passive_leg, tol, max_iter)
     mean = target.mean(axis=1)
     height = np.sqrt(np.maximum(mean**2 - (geometry.b - geometry.a) ** 2 / 3.0, 1e-6))

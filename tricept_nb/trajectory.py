@@ -16,6 +16,15 @@ import numpy as np
 import pandas as pd
 
 from .paper import C_RANGE, N_SAMPLES, PSI_RANGE, TABLE1, TABLE2, TABLE_COLUMNS, TABLE_ROWS, THETA_RANGE
+from .validation import (
+    ParameterTypeError,
+    check_array,
+    check_count,
+    check_dataframe,
+    check_numbers,
+    check_real,
+    check_real_sequence,
+)
 
 __all__ = [
     "HOME",
@@ -64,7 +73,9 @@ DURATIONS = np.array(
 def minimum_jerk(tau):
     """Minimum-jerk blend ``s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`` on [0, 1]: s(0)=0, s(1)=1, and zero
     velocity and acceleration at both ends."""
-    tau = np.asarray(tau, dtype=float)
+    tau = check_numbers(tau, "tau")
+    if tau.size and (tau.min() < 0 or tau.max() > 1):
+        raise ValueError(f"tau must lie in [0, 1], got values in [{tau.min()}, {tau.max()}]")
     return tau**3 * (10 - 15 * tau + 6 * tau**2)
 
 
@@ -111,16 +122,23 @@ def paper_trajectory(n_samples: int = N_SAMPLES) -> Trajectory:
     ValueError
         If ``n_samples`` is not an integer ≥ 2·len(WAYPOINTS) − 1 (one sample a segment).
     """
-    n_seg = 2 * len(WAYPOINTS) - 1
-    if isinstance(n_samples, bool) or not isinstance(n_samples, (int, np.integer)) or n_samples < n_seg:
-        raise ValueError(f"n_samples={n_samples!r} must be an integer >= {n_seg} (one per segment)")
-    counts = _scaled_counts(DURATIONS, int(n_samples))
+    n_samples = _check_n_samples(n_samples)
+    counts = _scaled_counts(DURATIONS, n_samples)
     pieces = list(_segments(WAYPOINTS, counts))
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     return Trajectory(poses=np.vstack(pieces), segment_starts=starts)
 
 
+def _check_n_samples(n_samples) -> int:
+    # At least one sample per segment (2·16 − 1 = 31), at most MAX_SAMPLES.
+    return check_count(n_samples, "n_samples", minimum=2 * len(WAYPOINTS) - 1)
+
+
 def _scaled_counts(durations: np.ndarray, total: int) -> np.ndarray:
+    # Each segment keeps at least one sample, so ``total`` must cover them all (else no
+    # rounding can reach it and the loop below would never end).
+    if total < len(durations):
+        raise ValueError(f"n_samples={total} must be >= {len(durations)} (one per segment)")
     raw = np.asarray(durations, dtype=float) * total / np.sum(durations)
     counts = np.maximum(np.floor(raw).astype(int), 1)
     short = total - counts.sum()
@@ -173,6 +191,9 @@ def fit_durations(n_samples: int = N_SAMPLES, regularization: float = 0.05, roun
     """
     from scipy.optimize import least_squares
 
+    n_samples = _check_n_samples(n_samples)
+    regularization = check_real(regularization, "regularization", minimum=0.0)
+    rounds = check_count(rounds, "rounds", maximum=100)
     target = _input_targets()
     scale = np.array([0.01, target[1], 0.01, target[3], 1.0, target[5]])
     n_seg = 2 * len(WAYPOINTS) - 1
@@ -202,8 +223,14 @@ def statistics_table(data: np.ndarray, names=TABLE_ROWS) -> pd.DataFrame:
     """Min, max, mean, median and variance of each column, as in Table 1.
 
     The variance is the sample variance (``ddof=1``), as MATLAB's ``var``.
+
+    Parameters
+    ----------
+    data : array-like, shape (n_samples, n_columns)
+        At least two rows (a variance needs two).
+    names : sequence of str, length n_columns
     """
-    data = np.asarray(data, dtype=float)
+    data, names = _check_table_data(data, names)
     return pd.DataFrame(
         {
             "min": data.min(axis=0),
@@ -216,11 +243,24 @@ def statistics_table(data: np.ndarray, names=TABLE_ROWS) -> pd.DataFrame:
     )[list(TABLE_COLUMNS)]
 
 
+def _check_table_data(data, names) -> tuple[np.ndarray, list[str]]:
+    data = check_array(data, "data", min_rows=2)
+    if isinstance(names, str) or not all(isinstance(n, str) for n in names):
+        raise ParameterTypeError(f"names={names!r} must be a sequence of str")
+    names = list(names)
+    if len(names) != data.shape[1]:
+        raise ValueError(f"names has {len(names)} entries but data has {data.shape[1]} columns")
+    return data, names
+
+
 def minmax_scaler(data: np.ndarray, feature_range=(0.0, 1.0)):
     """A fitted scikit-learn ``MinMaxScaler`` for ``data`` (the paper's [0, 1] mapping)."""
     from sklearn.preprocessing import MinMaxScaler
 
-    return MinMaxScaler(feature_range=feature_range).fit(np.asarray(data, dtype=float))
+    lo, hi = check_real_sequence(feature_range, "feature_range", length=2)
+    if not lo < hi:
+        raise ValueError(f"feature_range={feature_range!r} must be (low, high) with low < high")
+    return MinMaxScaler(feature_range=(lo, hi)).fit(check_array(data, "data"))
 
 
 def mapminmax(data: np.ndarray):
@@ -230,6 +270,7 @@ def mapminmax(data: np.ndarray):
 
 def normalized_statistics_table(data: np.ndarray, names=TABLE_ROWS) -> pd.DataFrame:
     """Table 2: the statistics after mapping each column to [0, 1] with ``MinMaxScaler``."""
+    data, names = _check_table_data(data, names)
     return statistics_table(minmax_scaler(data).transform(data), names)
 
 
@@ -237,7 +278,21 @@ def compare_tables(ours: pd.DataFrame, printed: dict) -> pd.DataFrame:
     """Printed vs regenerated, cell by cell: columns (statistic, printed / ours / difference).
 
     A printed cell that is not a number (e.g. ``"26.86.7"``) gives a NaN difference.
+
+    Parameters
+    ----------
+    ours : DataFrame
+        As :func:`statistics_table` returns: one row per variable, the columns of the tables.
+    printed : dict
+        ``printed[row][column]`` for every row of ``ours``, as :data:`tricept_nb.paper.TABLE1`.
     """
+    ours = check_dataframe(ours, "ours", TABLE_COLUMNS)
+    if not isinstance(printed, dict):
+        raise ParameterTypeError(f"printed={printed!r} must be a dict of rows, as paper.TABLE1")
+    missing = [(row, col) for row in ours.index for col in TABLE_COLUMNS
+               if not isinstance(printed.get(row), dict) or col not in printed[row]]
+    if missing:
+        raise ValueError(f"printed lacks the cells {missing[:3]} (row, statistic) of ours")
     frames = {}
     for col in TABLE_COLUMNS:
         pr = pd.Series({row: printed[row][col] for row in ours.index})
@@ -263,6 +318,7 @@ def printed_table_flags(tolerance: float = 2e-3) -> pd.DataFrame:
     DataFrame
         Columns ``table, row, statistic, printed, implied, reason``.
     """
+    tolerance = check_real(tolerance, "tolerance", minimum=0.0, exclusive_minimum=True)
     flags = [
         ("1", "q2", "max", "6649422", 664.9422,
          "not a leg length: the decimal point is lost; q3's max and the mirror symmetry ψ → −ψ give 664.9422"),
