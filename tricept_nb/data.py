@@ -13,10 +13,19 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .geometry import TriceptGeometry
-from .kinematics import inverse_kinematics
+from .geometry import TriceptGeometry, check_passive_leg
+from .kinematics import check_poses, inverse_kinematics
 from .paper import N_SAMPLES
 from .trajectory import paper_trajectory
+from .validation import (
+    ParameterTypeError,
+    check_choice,
+    check_count,
+    check_dataframe,
+    check_geometry,
+    check_random_state,
+    check_real_sequence,
+)
 
 __all__ = [
     "INPUT_COLUMNS",
@@ -30,6 +39,14 @@ __all__ = [
 
 INPUT_COLUMNS = ("theta_rad", "psi_rad", "c_mm")
 TARGET_COLUMNS = ("q1_mm", "q2_mm", "q3_mm")
+SPLITS = ("train", "val", "test")
+_COLUMNS = (*INPUT_COLUMNS, *TARGET_COLUMNS, "split")
+
+
+def _check_path(path) -> Path:
+    if not isinstance(path, (str, Path)):
+        raise ParameterTypeError(f"path={path!r} must be a str or Path, not {type(path).__name__}")
+    return Path(path)
 
 
 def dividerand(n: int, random_state=None, ratios=(0.70, 0.15, 0.15)) -> np.ndarray:
@@ -49,8 +66,10 @@ def dividerand(n: int, random_state=None, ratios=(0.70, 0.15, 0.15)) -> np.ndarr
     -------
     labels : ndarray of str, shape (n,)
     """
-    ratios = np.asarray(ratios, dtype=float)
-    if ratios.shape != (3,) or (ratios < 0).any() or not np.isclose(ratios.sum(), 1.0):
+    n = check_count(n, "n")
+    random_state = check_random_state(random_state)
+    ratios = np.array(check_real_sequence(ratios, "ratios", length=3, minimum=0.0))
+    if not np.isclose(ratios.sum(), 1.0):
         raise ValueError(f"ratios={tuple(ratios)} must be three fractions >= 0 that sum to 1")
     rng = np.random.default_rng(random_state)
     n_val, n_test = int(round(ratios[1] * n)), int(round(ratios[2] * n))
@@ -74,7 +93,10 @@ def make_dataset(geometry: TriceptGeometry, n_samples: int = N_SAMPLES, seed: in
         Columns ``theta_rad, psi_rad, c_mm, q1_mm, q2_mm, q3_mm, split``; one row a sample, in
         trajectory order.
     """
-    poses = paper_trajectory(n_samples).poses if poses is None else np.asarray(poses, dtype=float)
+    geometry = check_geometry(geometry)
+    check_passive_leg(passive_leg)
+    seed = check_random_state(seed, "seed")
+    poses = paper_trajectory(n_samples).poses if poses is None else check_poses(poses)
     q = inverse_kinematics(poses, geometry, passive_leg=passive_leg)
     df = pd.DataFrame(np.hstack([poses, q]), columns=[*INPUT_COLUMNS, *TARGET_COLUMNS])
     df["split"] = dividerand(len(df), seed)
@@ -83,7 +105,8 @@ def make_dataset(geometry: TriceptGeometry, n_samples: int = N_SAMPLES, seed: in
 
 def write_dataset(df: pd.DataFrame, path: str | Path) -> str:
     """Write the data set as CSV (header with units, full precision); return its SHA-256."""
-    path = Path(path)
+    df = check_dataframe(df, "df", _COLUMNS)[list(_COLUMNS)]
+    path = _check_path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(path, index=False, float_format="%.17g", lineterminator="\n")
     return hashlib.sha256(path.read_bytes()).hexdigest()
@@ -91,8 +114,14 @@ def write_dataset(df: pd.DataFrame, path: str | Path) -> str:
 
 def read_dataset(path: str | Path) -> pd.DataFrame:
     """Read a CSV written by :func:`write_dataset`, checking its columns."""
-    df = pd.read_csv(path)
-    expected = [*INPUT_COLUMNS, *TARGET_COLUMNS, "split"]
+    path = _check_path(path)
+    if not path.is_file():
+        raise ValueError(f"path={str(path)!r} is not a file")
+    try:
+        df = pd.read_csv(path)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise ValueError(f"path={str(path)!r} is not a data set CSV: {exc}") from None
+    expected = list(_COLUMNS)
     if list(df.columns) != expected:
         raise ValueError(f"{path} has columns {list(df.columns)}, expected {expected}")
     return df
@@ -100,6 +129,11 @@ def read_dataset(path: str | Path) -> pd.DataFrame:
 
 def split_arrays(df: pd.DataFrame, split: str | tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
     """Inputs (n, 3) and targets (n, 3) of the rows whose split is in ``split``."""
-    names = (split,) if isinstance(split, str) else tuple(split)
+    df = check_dataframe(df, "df", _COLUMNS)
+    names = (split,) if isinstance(split, str) else split
+    if not isinstance(names, (tuple, list)) or not names:
+        raise ParameterTypeError(f"split={split!r} must be one of {SPLITS} or a tuple of them")
+    for name in names:
+        check_choice(name, "split", SPLITS)
     rows = df["split"].isin(names).to_numpy()
     return df.loc[rows, list(INPUT_COLUMNS)].to_numpy(), df.loc[rows, list(TARGET_COLUMNS)].to_numpy()

@@ -15,8 +15,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .geometry import TriceptGeometry, check_passive_leg
-from .kinematics import inverse_kinematics, jacobian
+from .kinematics import check_poses, inverse_kinematics, jacobian
 from .paper import TABLE1, WORKSPACE
+from .validation import ParameterTypeError, check_array, check_count, check_geometry, check_real
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -32,6 +33,9 @@ __all__ = [
     "singularity_report",
     "candidates_table",
 ]
+
+#: The two forms of Eqs. (10)–(12) :func:`leg_lengths` evaluates.
+EQUATIONS = ("derived", "printed")
 
 #: The four printed extremes, in this order. q3 equals q2 by the mirror symmetry ψ → −ψ.
 EXTREME_NAMES = ("q1 min", "q1 max", "q2 min", "q2 max")
@@ -66,15 +70,21 @@ def leg_lengths(poses, geometry: TriceptGeometry, *, equations: str = "derived",
         ``"printed"`` evaluates the paper's (10)–(12) as printed (always the fixed-leg model);
         a negative printed q² gives NaN.
     """
+    _check_options(equations, passive_leg)
+    geometry = check_geometry(geometry)
     if equations == "derived":
         return inverse_kinematics(poses, geometry, passive_leg=passive_leg)
-    if equations != "printed":
-        raise ValueError(f"equations={equations!r} must be 'derived' or 'printed'")
-    x = np.asarray(poses, dtype=float)
+    x = check_poses(poses)
     q_sq = np.column_stack(np.broadcast_arrays(*_printed_function()(
         x[:, 0], x[:, 1], x[:, 2], geometry.a, geometry.b, geometry.d)))
     with np.errstate(invalid="ignore"):
         return np.sqrt(np.where(q_sq >= 0, q_sq, np.nan))
+
+
+def _check_options(equations, passive_leg) -> None:
+    if not isinstance(equations, str) or equations not in EQUATIONS:
+        raise ValueError(f"equations={equations!r} must be 'derived' or 'printed'")
+    check_passive_leg(passive_leg)
 
 
 def _box_grid(n: int) -> np.ndarray:
@@ -93,7 +103,9 @@ def leg_length_extremes(geometry: TriceptGeometry, *, equations: str = "derived"
     """
     from scipy.optimize import minimize
 
-    x = _box_grid(grid)
+    _check_options(equations, passive_leg)
+    geometry = check_geometry(geometry)
+    x = _box_grid(check_count(grid, "grid", minimum=2, maximum=1000))
     q = leg_lengths(x, geometry, equations=equations, passive_leg=passive_leg)
     bounds = [WORKSPACE["theta"], WORKSPACE["psi"], WORKSPACE["c"]]
     out = []
@@ -134,6 +146,14 @@ class GeometryFit:
     residuals: np.ndarray
     n_starts: int
 
+    def __post_init__(self) -> None:
+        check_geometry(self.geometry)
+        res = check_array(self.residuals, "residuals", ndim=1)
+        if res.shape != (len(EXTREME_NAMES),):
+            raise ValueError(f"residuals must have shape ({len(EXTREME_NAMES)},), got {res.shape}")
+        object.__setattr__(self, "residuals", res)
+        object.__setattr__(self, "n_starts", check_count(self.n_starts, "n_starts"))
+
     @property
     def max_residual(self) -> float:
         """Largest absolute residual [mm]."""
@@ -160,9 +180,12 @@ def fit_geometry(*, equations: str = "derived", passive_leg: str = "fixed", star
     """
     from scipy.optimize import least_squares
 
-    check_passive_leg(passive_leg)
+    _check_options(equations, passive_leg)
+    grid = check_count(grid, "grid", minimum=2, maximum=1000)
+    tolerance = check_real(tolerance, "tolerance", minimum=0.0, exclusive_minimum=True)
     target = printed_extremes()
-    starts = START_GRID if starts is None else np.atleast_2d(np.asarray(starts, dtype=float))
+    starts = START_GRID if starts is None else check_array(starts, "starts", ncols=3, allow_single=True,
+                                                           max_rows=10_000)
     found: list[tuple[np.ndarray, np.ndarray]] = []
 
     def residual(p):
@@ -201,6 +224,9 @@ def singularity_report(geometry: TriceptGeometry, *, passive_leg: str = "fixed",
         ``"c_level"``: for a level platform (θ = ψ = 0), the c where det J = 0, if any, from
         the derived condition ``a c + b d = 0`` of the tilt terms (fixed-leg model).
     """
+    check_passive_leg(passive_leg)
+    geometry = check_geometry(geometry)
+    grid = check_count(grid, "grid", minimum=2, maximum=200)  # grid³ poses
     th = np.linspace(*WORKSPACE["theta"], grid)
     cc = np.linspace(*WORKSPACE["c"], grid)
     x = np.array(np.meshgrid(th, th, cc, indexing="ij")).reshape(3, -1).T
@@ -224,6 +250,10 @@ def candidates_table(fits: list[GeometryFit], poses, *, equations: str = "derive
     """
     import pandas as pd
 
+    if not isinstance(fits, (list, tuple)) or not fits or not all(isinstance(f, GeometryFit) for f in fits):
+        raise ParameterTypeError(f"fits={fits!r:.80} must be a non-empty list of GeometryFit")
+    _check_options(equations, passive_leg)
+    poses = check_poses(poses)
     rows = []
     for fit in fits:
         g = fit.geometry
