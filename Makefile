@@ -1,6 +1,8 @@
-# tricept-nb: every target works on a fresh clone with only python3.11, make and git.
+# tricept-nb: every target works on a fresh clone with Python 3.11, 3.12 or 3.13, make and git.
 SHELL := /bin/bash
-PYTHON ?= python3.11
+# The newest supported Python on PATH, unless PYTHON= names one. Each is run, not just looked up:
+# pyenv puts a shim on PATH for every version it holds, even those it will not start.
+PYTHON ?= $(shell for p in python3.13 python3.12 python3.11; do $$p -c '' 2>/dev/null && { echo $$p; break; }; done)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
@@ -13,12 +15,12 @@ export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: install test unit notebooks nbval book book-render figures bench lint clean FORCE
+.PHONY: install test unit notebooks nbval book book-render figures bench lint lab clean FORCE
 
 install: $(STAMP)
 
 $(STAMP): environment.txt pyproject.toml
-	@command -v $(PYTHON) >/dev/null || { echo "need $(PYTHON) on PATH (or make PYTHON=...)"; exit 1; }
+	@test -x $(BIN)/python || $(PYTHON) -c '' 2>/dev/null || { echo "need python3.13, 3.12 or 3.11 on PATH (or make PYTHON=...)"; exit 1; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
@@ -61,10 +63,19 @@ book: notebooks
 test: unit notebooks nbval
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
 	@echo "make test: all checks passed"
 
 bench: install
 	$(BIN)/python benchmarks/run_all.py
+
+# JupyterLab on notebooks/ with the project's kernel, offline: lab/ holds its configuration (no
+# update check, no news, read-only extension manager). LAB_DIR and LAB_ARGS serve tests/lab_check.py.
+LAB_DIR ?= notebooks
+lab: install
+	JUPYTER_CONFIG_PATH=$(CURDIR)/lab$${JUPYTER_CONFIG_PATH:+:$$JUPYTER_CONFIG_PATH} $(BIN)/jupyter lab \
+	  --ServerApp.root_dir=$(LAB_DIR) --LabApp.app_settings_dir=$(CURDIR)/lab/settings \
+	  $(if $(filter 0,$(shell id -u)),--allow-root) $(LAB_ARGS)
 
 lint: install
 	$(BIN)/ruff check tricept_nb tests benchmarks
