@@ -6,7 +6,8 @@ redrawn and the printed leg lengths become those :func:`tricept_nb.inverse_kinem
 the pose the sliders now show, with no request leaving the machine and no JavaScript exception;
 then the server is shut down and no process it started may remain. The chapter runs from a copy
 (papermill injects the parameter) in a temporary folder, with ``TRICEPT_BUILD`` there too, so
-neither ``notebooks/`` nor ``build/`` is touched. Skipped, saying how to get it, without Chromium.
+neither ``notebooks/`` nor ``build/`` is touched. Skipped, saying how to get it, without Chromium
+(failed instead where ``CI`` is set: .ci/run installs it).
 """
 
 from __future__ import annotations
@@ -92,6 +93,8 @@ def _processes_with(marker: bytes) -> list[int]:
 def chromium() -> str:
     binary = find_chromium()
     if binary is None:
+        if os.environ.get("CI"):  # .ci/run installs it: a skip there would hide the test
+            pytest.fail(f"no Chromium in CI: {INSTALL_HINT}")
         pytest.skip(f"no Chromium: {INSTALL_HINT}")
     return binary
 
