@@ -61,11 +61,12 @@ def test_checks():
 def test_chapter_notebook_stops_on_a_bad_value(tmp_path):
     from pathlib import Path
 
-    import papermill as pm
+    from tricept_nb.notebook import ParameterError
 
     nb = Path(__file__).resolve().parents[1] / "notebooks" / "01_kinematics.ipynb"
-    with pytest.raises(pm.PapermillExecutionError, match="geometry_preset='nope' is not allowed"):
+    with pytest.raises(ParameterError, match="geometry_preset='nope' is not allowed") as info:
         run_notebook(nb, tmp_path / "out.ipynb", {"geometry_preset": "nope"}, kernel_name="python3")
+    assert "\n" not in str(info.value)  # one line, not papermill's traceback
 
 
 def test_list_checks():
@@ -81,3 +82,51 @@ def test_list_checks():
         check_choice_list("g", ["a", "c"], ("a", "b"))
     with pytest.raises(ValueError, match="must be a non-empty list drawn from"):
         check_choice_list("g", "a", ("a", "b"))
+
+
+def test_checks_return_the_validated_value():
+    import numpy as np
+
+    from tricept_nb.notebook import ParameterError, check_bool
+
+    seed = check_int("seed", 0.0, 0)
+    assert seed == 0 and type(seed) is int
+    assert type(check_int("seed", np.int64(3), 0)) is int
+    assert check_float("s", np.float32(2.0), 0) == 2.0 and type(check_float("s", 2, 0)) is float
+    assert check_bool("interactive", False) is False and check_bool("interactive", np.bool_(True)) is True
+    for bad in (1, 0, "yes", None):
+        with pytest.raises(ParameterError, match="parameter interactive=.* must be True or False"):
+            check_bool("interactive", bad)
+    with pytest.raises(ParameterError, match="not allowed"):
+        check_choice("interactive", 1, (True, False))  # 1 == True, but is no bool
+    for bad in (float("nan"), float("inf"), "3", 1e300):
+        with pytest.raises(ParameterError, match="parameter seed="):
+            check_int("seed", bad, 0, 10)
+
+
+@pytest.fixture
+def checking_notebook(tmp_path):
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("seed = 0\nnap = 0")
+    cell.metadata["tags"] = ["parameters"]
+    nb.cells = [cell,
+                nbformat.v4.new_code_cell("from tricept_nb.notebook import check_int\n"
+                                          "seed = check_int('seed', seed, 0, 10)"),
+                nbformat.v4.new_code_cell("import time\ntime.sleep(nap)\nprint(seed + 1)")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    path = tmp_path / "checking.ipynb"
+    nbformat.write(nb, path)
+    return path
+
+
+def test_cli_reports_a_failed_check_in_one_line(checking_notebook, tmp_path, capsys):
+    assert main([str(checking_notebook), str(tmp_path / "o.ipynb"), "-p", "seed", "-1"]) == 2
+    err = capsys.readouterr().err
+    assert err.strip().count("\n") == 0
+    assert "parameter seed=-1 is outside the allowed range [0, 10]" in err
+
+
+def test_cli_stops_a_cell_that_runs_too_long(checking_notebook, tmp_path, capsys):
+    assert main([str(checking_notebook), str(tmp_path / "o.ipynb"), "-p", "nap", "60", "--timeout", "3"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.strip().count("\n") == 0
