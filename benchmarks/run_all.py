@@ -1,5 +1,5 @@
-"""Fit-time benchmarks of chapter 3 and 4: `make bench`. Prints ratios against baselines
-timed in the same process."""
+"""Fit-time benchmarks of chapters 3 and 4: `make bench`. Prints times and ratios against
+baselines timed in the same process."""
 
 import json
 import sys
@@ -13,9 +13,10 @@ def main() -> int:
     for normalized in (True, False):
         split = experiments.make_split(df, normalized=normalized, seed=0)
         kind = "normalized" if normalized else "real"
-        out[f"lm_{kind}"] = bench.lm_vs_scipy(split.x_train, split.y_train)
-        out[f"newrb_{kind}"] = bench.newrb_vs_plain(split.x_train, split.y_train,
-                                                    spread=2.0 if normalized else 200.0)
+        out[f"lm_vs_dense_{kind}"] = bench.lm_vs_dense(split.x_train, split.y_train)
+        out[f"lm_vs_scipy_{kind}"] = bench.lm_vs_scipy(split.x_train, split.y_train)
+        out[f"newrb_vs_plain_{kind}"] = bench.newrb_vs_plain(split.x_train, split.y_train,
+                                                             spread=2.0 if normalized else 200.0)
     for name, res in out.items():
         print(name, json.dumps({k: (float(f"{v:.4g}") if isinstance(v, float) else v) for k, v in res.items()}))
     return 0

@@ -1,11 +1,12 @@
 import numpy as np
 import pytest
+from matlab_reference import trainlm_reference
 from numpy.testing import assert_allclose, assert_array_equal
 from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
-from tricept_nb.mlp import LMRegressor, nguyen_widrow
+from tricept_nb.mlp import MU_FLOOR, LMRegressor, nguyen_widrow
 from tricept_nb.rbf import NewRBRegressor
 
 
@@ -82,11 +83,103 @@ def test_deterministic_per_seed_and_clone():
     assert gen.n_iter_ == 5
 
 
-def test_logsig_and_no_normalization():
+def test_no_normalization_maps_nothing():
     rng = np.random.default_rng(8)
-    x = rng.uniform(-1, 1, (200, 2))
-    m = LMRegressor(activation="logsig", normalize=False, max_epochs=100, random_state=0).fit(x, teacher(x))
-    assert m.loss_curve_[-1] < 1e-5
+    x = rng.uniform(-3, 5, (200, 2))
+    y = teacher(x / 4)
+    m = LMRegressor(activation="logsig", normalize=False, max_epochs=100, random_state=0).fit(x, y)
+    (w1, w2), (b1, b2) = m.coefs_, m.intercepts_
+    by_hand = (1 / (1 + np.exp(-(x @ w1.T + b1)))) @ w2.T + b2
+    assert_allclose(m.predict(x), by_hand[:, 0], rtol=1e-12)
+    assert m.loss_curve_[-1] < 1e-3 * m.loss_curve_[0]
+    # initnw spreads the neurons over the raw inputs' range: pre-activations at the range's
+    # ends are those Nguyen–Widrow gives at ±1.
+    start = LMRegressor(activation="logsig", normalize=False, max_epochs=0, random_state=0).fit(x, y)
+    rng = np.random.default_rng(0)
+    rng.permutation(len(x))  # fit draws the validation split first
+    w_nw, b_nw = nguyen_widrow(5, 2, rng, "logsig")
+    lo, hi = x.min(axis=0), x.max(axis=0)
+    assert_allclose(start.coefs_[0] @ hi + start.intercepts_[0], w_nw.sum(axis=1) + b_nw, rtol=1e-12)
+    assert_allclose(start.coefs_[0] @ lo + start.intercepts_[0], -w_nw.sum(axis=1) + b_nw, rtol=1e-12)
+
+
+def _small_problem():
+    rng = np.random.default_rng(11)
+    x = rng.uniform(-1, 1, (150, 3))
+    y = np.column_stack([np.sin(2 * x[:, 0]) * x[:, 1], np.cos(x[:, 2] + x[:, 0]), x[:, 1] ** 2])
+    return x, y
+
+
+@pytest.mark.parametrize("scaling", ["mean", "sum"])
+def test_follows_an_independent_trainlm(scaling):
+    # Same start, no mapping, no validation: the per-epoch MSE and μ of the independent
+    # transcription of MATLAB's trainlm (tests/matlab_reference.py).
+    x, y = _small_problem()
+    kwargs = dict(hidden_layer_size=4, normalize=False, validation_fraction=0.0, random_state=3,
+                  jacobian_scaling=scaling)
+    w0 = LMRegressor(max_epochs=0, **kwargs).fit(x, y)._w
+    m = LMRegressor(max_epochs=40, **kwargs).fit(x, y)
+    ref = trainlm_reference(x, y, w0, 4, epochs=40, scaling=scaling)
+    assert_allclose(m.loss_curve_, ref["perf"], rtol=1e-7)
+    assert_allclose(m.mu_curve_, ref["mu"], rtol=1e-12)
+    assert_allclose(m.gradient_curve_, ref["gradient"], rtol=1e-6)
+
+
+def test_mean_scaling_is_sum_scaling_with_mu_times_the_error_count():
+    # (JᵀJ/N + μI)⁻¹ Jᵀe/N = (JᵀJ + NμI)⁻¹ Jᵀe: the versions differ only in how hard μ damps.
+    x, y = _small_problem()
+    n = y.size
+    common = dict(hidden_layer_size=4, max_epochs=30, validation_fraction=0.0, random_state=1, min_grad=0.0)
+    mean = LMRegressor(jacobian_scaling="mean", **common).fit(x, y)
+    total = LMRegressor(jacobian_scaling="sum", mu=1e-3 * n, mu_max=1e10 * n, **common).fit(x, y)
+    assert_allclose(mean.loss_curve_, total.loss_curve_, rtol=1e-8)
+    assert_allclose(mean.mu_curve_ * n, total.mu_curve_, rtol=1e-12)
+    assert_allclose(mean.gradient_curve_ * n, total.gradient_curve_, rtol=1e-8)
+    plain = LMRegressor(jacobian_scaling="sum", **common).fit(x, y)
+    assert not np.allclose(plain.loss_curve_, mean.loss_curve_)
+
+
+def test_structured_normal_equations_equal_the_dense_jacobian():
+    x, y = _small_problem()
+    m = LMRegressor(hidden_layer_size=4, max_epochs=0, random_state=2).fit(x, y)
+    xt = np.hstack([x, np.ones((len(x), 1))])
+    err, jj, je = m._normal_equations(m._w, xt, y, m._layout(3))
+    err_d, jac = m._errors_and_jacobian(m._w, x, y)
+    assert_allclose(err, err_d)
+    assert_allclose(jj, jac.T @ jac, rtol=1e-12, atol=1e-12 * np.abs(jj).max())
+    assert_allclose(je, jac.T @ err_d.ravel(), rtol=1e-12, atol=1e-12 * np.abs(je).max())
+
+    class Dense(LMRegressor):
+        _dense_jacobian = True
+
+    a = LMRegressor(hidden_layer_size=4, max_epochs=60, random_state=2).fit(x, y)
+    b = Dense(hidden_layer_size=4, max_epochs=60, random_state=2).fit(x, y)
+    assert_allclose(a.loss_curve_, b.loss_curve_, rtol=1e-9)
+    assert_array_equal(a.mu_curve_, b.mu_curve_)
+
+
+def test_mu_never_falls_below_the_floor():
+    x, y = _small_problem()
+    m = LMRegressor(hidden_layer_size=4, max_epochs=20, mu=1e-19, validation_fraction=0.0,
+                    random_state=0).fit(x, y)
+    assert m.mu_curve_.min() == MU_FLOOR
+    assert np.all(m.mu_curve_ >= MU_FLOOR)
+
+
+def test_max_fail_counts_strict_rises_only():
+    noisy_x, y = _small_problem()
+    y = y + np.random.default_rng(0).normal(0, 0.3, y.shape)
+    m = LMRegressor(hidden_layer_size=8, max_fail=4, random_state=0).fit(noisy_x, y)
+    assert m.stop_reason_ == "max_fail"
+    best, fails = np.inf, 0
+    for epoch, v in enumerate(m.validation_curve_):  # noqa: B007 (the stopping epoch)
+        if v < best:
+            best, fails = v, 0
+        elif v > best:
+            fails += 1
+        if fails >= 4:
+            break
+    assert epoch == m.n_iter_
 
 
 def test_nguyen_widrow():
@@ -100,7 +193,8 @@ def test_nguyen_widrow():
     "kwargs, match",
     [({"hidden_layer_size": 0}, "hidden_layer_size=0"), ({"activation": "relu"}, "activation='relu'"),
      ({"validation_fraction": 1.0}, "validation_fraction=1.0"), ({"mu_dec": 2.0}, "mu_dec"),
-     ({"max_epochs": -1}, "max_epochs=-1"), ({"goal": -1.0}, "goal=-1.0")],
+     ({"max_epochs": -1}, "max_epochs=-1"), ({"goal": -1.0}, "goal=-1.0"),
+     ({"jacobian_scaling": "median"}, "jacobian_scaling='median'")],
 )
 def test_bad_parameters(kwargs, match):
     with pytest.raises(ValueError, match=match):

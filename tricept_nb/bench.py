@@ -13,9 +13,9 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from .mlp import LMRegressor
-from .rbf import NewRBRegressor, newrb_reference
+from .rbf import NewRBRegressor
 
-__all__ = ["best_time", "lm_vs_scipy", "newrb_vs_plain"]
+__all__ = ["best_time", "lm_vs_scipy", "lm_vs_dense", "newrb_vs_plain"]
 
 
 def best_time(func, repeat: int = 3) -> tuple[float, object]:
@@ -47,7 +47,6 @@ def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
                         random_state=seed).fit(x, y)
     xn = (x - start._x_min) * start._x_scale - 1.0
     tn = (y - start._y_min) * start._y_scale - 1.0
-    start._jac_buffer = None
 
     def scipy_lm():
         with threadpool_limits(limits=1, user_api="blas"):
@@ -65,22 +64,47 @@ def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     }
 
 
+class _DenseLM(LMRegressor):
+    # The same estimator forming the dense (n·s) × n_par Jacobian and JᵀJ by a matrix product.
+    _dense_jacobian = True
+
+
+def lm_vs_dense(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int = 5, seed: int = 0,
+                repeat: int = 3, jacobian_scaling: str = "mean") -> dict:
+    """``LMRegressor`` (normal equations from the network's structure) against the same
+    estimator forming the dense Jacobian, same data, start and validation split.
+
+    ``curve_rel_diff`` is the largest relative difference of the per-epoch training MSE;
+    ``same_mu`` whether μ took the same value at every epoch.
+    """
+    kwargs = dict(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed,
+                  jacobian_scaling=jacobian_scaling)
+    t_ours, ours = best_time(lambda: LMRegressor(**kwargs).fit(x, y), repeat)
+    t_dense, dense = best_time(lambda: _DenseLM(**kwargs).fit(x, y), repeat)
+    n = min(len(ours.loss_curve_), len(dense.loss_curve_))
+    return {
+        "ours_s": t_ours, "dense_s": t_dense, "ratio_dense_over_ours": t_dense / t_ours,
+        "epochs": int(ours.n_iter_), "dense_epochs": int(dense.n_iter_),
+        "curve_rel_diff": float(np.max(np.abs(ours.loss_curve_[:n] / dense.loss_curve_[:n] - 1))),
+        "same_mu": bool(np.array_equal(ours.mu_curve_[:n], dense.mu_curve_[:n])),
+    }
+
+
 def newrb_vs_plain(x: np.ndarray, y: np.ndarray, *, spread: float, neurons: int = 20,
                    repeat: int = 3) -> dict:
-    """``NewRBRegressor`` against :func:`tricept_nb.rbf.newrb_reference`, which re-orthogonalizes
-    the whole candidate matrix and refits the output layer from scratch at each neuron.
+    """``NewRBRegressor`` (sums over repeated inputs grouped) against the same algorithm with
+    every training row its own row and candidate (``group_repeats=False``), timed once.
 
-    The baseline, 10–20 times slower, is timed once. Both pick the same neurons while the
-    design keeps full rank; once it has lost rank the remaining candidates are rounding noise
-    and the two may pick differently (``same_picks`` counts the agreeing leading picks).
+    Where inputs repeat the two round differently, and on a near-dependent design rounding
+    decides the picks: ``same_picks`` counts the agreeing leading picks.
     """
     t_ours, model = best_time(lambda: NewRBRegressor(spread=spread, max_neurons=neurons).fit(x, y), repeat)
-    with threadpool_limits(limits=1, user_api="blas"):
-        t_plain, (used, losses) = best_time(lambda: newrb_reference(x, y, spread, neurons), 1)
-    ours = model.center_indices_.tolist()
-    agree = next((k for k, (p, q) in enumerate(zip(ours, used, strict=False)) if p != q), min(len(ours), len(used)))
+    t_plain, plain = best_time(
+        lambda: NewRBRegressor(spread=spread, max_neurons=neurons, group_repeats=False).fit(x, y), 1)
+    ours, other = model.center_indices_.tolist(), plain.center_indices_.tolist()
+    agree = next((k for k, (p, q) in enumerate(zip(ours, other, strict=False)) if p != q), min(len(ours), len(other)))
     return {
         "ours_s": t_ours, "plain_s": t_plain, "ratio_plain_over_ours": t_plain / t_ours,
-        "same_picks": agree, "full_rank_neurons": int(np.sum(model.rank_curve_ == np.arange(2, len(ours) + 2))),
-        "ours_mse": float(model.loss_curve_[-1]), "plain_mse": float(losses[-1]),
+        "same_picks": agree, "n_distinct": model.n_distinct_, "n_rows": len(x),
+        "ours_mse": float(model.loss_curve_[-1]), "plain_mse": float(plain.loss_curve_[-1]),
     }

@@ -21,6 +21,7 @@ from .rbf import NewRBRegressor
 from .trajectory import minmax_scaler
 
 __all__ = ["Split", "make_split", "RunResult", "run_mlp", "run_rbf", "run_seeds", "seed_summary",
+           "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table",
            "comparison_table", "error_fractions", "fractions_table", "SECTION_4_4_CLAIMS"]
 
 
@@ -80,24 +81,94 @@ def _result(network, data, seed, model, split: Split, train_mse: float) -> RunRe
 
 
 def run_mlp(df: pd.DataFrame, *, normalized: bool, seed: int, epochs: int = MLP["epochs"],
-            hidden: int = MLP["hidden_neurons"]) -> RunResult:
-    """Train the paper's 3-5-3 LM network; ``train_mse`` is at the kept (best-validation) epoch."""
+            hidden: int = MLP["hidden_neurons"], jacobian_scaling: str = "mean") -> RunResult:
+    """Train the paper's 3-5-3 LM network; ``train_mse`` is at the kept (best-validation) epoch.
+
+    ``jacobian_scaling`` picks the MATLAB generation (see :class:`~tricept_nb.mlp.LMRegressor`).
+    """
     split = make_split(df, normalized=normalized, seed=seed)
-    model = LMRegressor(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed)
+    model = LMRegressor(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed,
+                        jacobian_scaling=jacobian_scaling)
     model.fit(split.x_train, split.y_train)
     train = float(np.mean((model.predict(split.x_train) - split.y_train) ** 2))
     return _result("MLP", "normalized" if normalized else "real", seed, model, split, train)
 
 
 def run_rbf(df: pd.DataFrame, *, normalized: bool, seed: int, spread: float | None = None,
-            neurons: int = RBF["max_neurons"]) -> RunResult:
-    """Grow the paper's RBF network (spread 2 normalized, 200 real unless given)."""
+            neurons: int = RBF["max_neurons"], variant: str = "toolbox") -> RunResult:
+    """Grow the paper's RBF network (spread 2 normalized, 200 real unless given).
+
+    ``variant`` names one of :data:`RBF_VARIANTS`: the toolbox algorithm (the default of
+    :class:`~tricept_nb.rbf.NewRBRegressor`) or a rounding choice another implementation
+    could have made.
+    """
+    if variant not in RBF_VARIANTS:
+        raise ValueError(f"variant={variant!r} must be one of {tuple(RBF_VARIANTS)}")
     split = make_split(df, normalized=normalized, seed=seed)
     if spread is None:
         spread = RBF["spread_normalized"] if normalized else RBF["spread_real"]
-    model = NewRBRegressor(spread=spread, max_neurons=neurons).fit(split.x_train, split.y_train)
+    model = NewRBRegressor(spread=spread, max_neurons=neurons, **RBF_VARIANTS[variant])
+    model.fit(split.x_train, split.y_train)
     return _result("RBF", "normalized" if normalized else "real", seed, model, split,
                    model.loss_curve_[-1])
+
+
+#: The newrb variants compared in chapter 4: the toolbox algorithm and the numerical choices
+#: a different implementation could have made (NewRBRegressor's options).
+RBF_VARIANTS = {
+    "toolbox": {},
+    "distinct inputs": {"candidates": "distinct"},
+    "stable selection": {"selection": "stable"},
+    "minimum-norm solver": {"solver": "lstsq"},
+    "distinct, minimum-norm": {"candidates": "distinct", "solver": "lstsq"},
+}
+
+
+def rbf_variant_runs(df: pd.DataFrame, seeds, *, neurons: int = RBF["max_neurons"],
+                     spread: tuple[float, float] = (RBF["spread_normalized"], RBF["spread_real"])
+                     ) -> list[RunResult]:
+    """:func:`run_rbf` for every variant of :data:`RBF_VARIANTS`, seed and kind of data;
+    ``RunResult.network`` carries the variant (``"RBF, stable selection"``)."""
+    out = []
+    for variant in RBF_VARIANTS:
+        for r in run_seeds(df, "RBF", seeds, neurons=neurons, spread=spread, variant=variant):
+            r.network = f"RBF, {variant}"
+            out.append(r)
+    return out
+
+
+def rbf_curves(runs: list[RunResult]) -> pd.DataFrame:
+    """Training MSE after each neuron, one row per (variant, data, seed, neuron), with the
+    number of repeat picks so far."""
+    rows = []
+    for r in runs:
+        m = r.model
+        centres = [tuple(c) for c in m.centres_]
+        for k, mse in enumerate(m.loss_curve_):
+            rows.append({"variant": r.network.removeprefix("RBF, "), "data": r.data, "seed": r.seed,
+                         "neurons": k + 1, "train MSE": mse,
+                         "repeat picks": k + 1 - len(set(centres[: k + 1]))})
+    return pd.DataFrame(rows)
+
+
+def rbf_range_table(curves: pd.DataFrame, at=(RBF["neurons_at_mse_real"], RBF["max_neurons"])) -> pd.DataFrame:
+    """The training MSE at ``at`` neurons, per data and variant: range over seeds, beside the
+    paper's value, and whether the paper's value lies inside the range over all variants."""
+    printed = {"normalized": RBF["mse_normalized"], "real": RBF["mse_real"]}
+    rows = []
+    for data in ("normalized", "real"):
+        for n in at:
+            # A network that stopped early keeps its last MSE.
+            sub = curves[curves.data == data]
+            last = sub[sub.neurons <= n].sort_values("neurons").groupby(["variant", "seed"], sort=False).last()
+            row = {"data": data, "neurons": n, "paper MSE": printed[data]}
+            for variant, grp in last.groupby(level="variant", sort=False):
+                row[variant] = f"{grp['train MSE'].min():.2g} – {grp['train MSE'].max():.2g}"
+            lo, hi = last["train MSE"].min(), last["train MSE"].max()
+            row["all variants"] = f"{lo:.2g} – {hi:.2g}"
+            row["paper inside"] = bool(lo <= printed[data] <= hi)
+            rows.append(row)
+    return pd.DataFrame(rows)
 
 
 def seed_summary(results: list[RunResult]) -> pd.DataFrame:

@@ -10,12 +10,15 @@ inside the network, as ``feedforwardnet`` does by default.
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg
 from sklearn.utils.validation import check_is_fitted, validate_data
 from threadpoolctl import threadpool_limits
 
 from ._base import MultiOutputRegressor
 
-__all__ = ["LMRegressor", "nguyen_widrow"]
+__all__ = ["LMRegressor", "nguyen_widrow", "JACOBIAN_SCALINGS", "MU_FLOOR"]
+
+JACOBIAN_SCALINGS = ("mean", "sum")
 
 _ACTIVATIONS = ("tansig", "logsig")
 
@@ -65,8 +68,10 @@ class LMRegressor(MultiOutputRegressor):
         \\Delta w = -(J^T J + \\mu I)^{-1} J^T e
 
     for the errors ``e`` (in target units) and their Jacobian ``J``; a step that lowers the
-    training MSE is kept and μ is multiplied by ``mu_dec``, otherwise μ is multiplied by
-    ``mu_inc`` and the step retried, up to ``mu_max`` (MATLAB ``trainlm``).
+    training MSE (and that MATLAB's backslash would solve without a singular-matrix warning)
+    is kept and μ is multiplied by ``mu_dec`` (not below 1e-20), otherwise μ is multiplied
+    by ``mu_inc`` and the step retried, up to ``mu_max`` (MATLAB ``trainlm``). ``JᵀJ`` and
+    ``Jᵀe`` are accumulated from the network's structure without forming ``J``.
 
     Parameters
     ----------
@@ -79,19 +84,28 @@ class LMRegressor(MultiOutputRegressor):
     goal : float, default 0.0
         Stop when the training MSE is at or below ``goal``.
     min_grad : float, default 1e-7
-        Stop when ``‖2 Jᵀe‖`` falls below it.
+        Stop when the gradient ``2‖Jᵀe‖`` (scaled as ``jacobian_scaling`` says) falls below it.
     mu, mu_dec, mu_inc, mu_max : float
         Initial damping and its schedule (1e-3, 0.1, 10, 1e10 as MATLAB).
     max_fail : int, default 6
-        Stop after this many consecutive epochs in which the validation MSE did not improve;
-        the weights of the best validation epoch are kept.
+        Stop after the validation MSE rose above its best this many epochs since that best
+        (an equal value does not count, as ``nntraining.validation``); the weights of the
+        best validation epoch are kept.
     validation_fraction : float, default 0.15 / 0.85
         Share of the samples given to ``fit`` held out for ``max_fail``. The default is
         dividerand's 15 % of a data set whose 15 % test part was set aside before ``fit``.
         0 disables validation stopping.
     normalize : bool, default True
         Map inputs and targets to [−1, 1] with ``mapminmax`` inside the network (MATLAB's
-        default ``processFcns``); the MSE is always reported in target units.
+        default ``processFcns``); ``False`` maps nothing (Nguyen–Widrow then spreads the
+        neurons over the inputs' own range, as ``initnw``). The MSE is always reported in
+        target units.
+    jacobian_scaling : {"mean", "sum"}, default "mean"
+        ``"mean"``: ``JᵀJ`` and ``Jᵀe`` divided by the number of errors, as the toolbox does
+        from R2012b on for the ``mse`` performance (``nnCalcLib.perfsJEJJ`` with ``perfNorm``)
+        — what a MATLAB of the paper's time (2016–2017) ran. ``"sum"``: raw sums, as the
+        releases before R2012b and the textbook update. The same μ then damps
+        ``n_errors`` times less.
     random_state : int, numpy Generator or None
         Seeds the initial weights and the validation split.
 
@@ -118,7 +132,8 @@ class LMRegressor(MultiOutputRegressor):
 
     def __init__(self, hidden_layer_size=5, activation="tansig", max_epochs=1000, goal=0.0,
                  min_grad=1e-7, mu=1e-3, mu_dec=0.1, mu_inc=10.0, mu_max=1e10, max_fail=6,
-                 validation_fraction=0.15 / 0.85, normalize=True, random_state=None):
+                 validation_fraction=0.15 / 0.85, normalize=True, jacobian_scaling="mean",
+                 random_state=None):
         self.hidden_layer_size = hidden_layer_size
         self.activation = activation
         self.max_epochs = max_epochs
@@ -131,6 +146,7 @@ class LMRegressor(MultiOutputRegressor):
         self.max_fail = max_fail
         self.validation_fraction = validation_fraction
         self.normalize = normalize
+        self.jacobian_scaling = jacobian_scaling
         self.random_state = random_state
 
     # -- helpers ---------------------------------------------------------------------------
@@ -143,6 +159,8 @@ class LMRegressor(MultiOutputRegressor):
         integer("hidden_layer_size", 1)
         integer("max_epochs", 0)
         integer("max_fail", 1)
+        if self.jacobian_scaling not in JACOBIAN_SCALINGS:
+            raise ValueError(f"jacobian_scaling={self.jacobian_scaling!r} must be one of {JACOBIAN_SCALINGS}")
         if self.activation not in _ACTIVATIONS:
             raise ValueError(f"activation={self.activation!r} must be one of {_ACTIVATIONS}")
         if not 0.0 <= self.validation_fraction < 1.0:
@@ -179,18 +197,17 @@ class LMRegressor(MultiOutputRegressor):
         return hidden, dhidden, hidden @ w2.T + b2
 
     def _errors_and_jacobian(self, w, xn, tn, need_jacobian=True):
+        # The errors (n, s) in target units and their dense Jacobian (n·s, n_par): the plain
+        # construction, kept as the baseline of the benchmarks and the check of _normal_equations.
         hidden, dhidden, yn = self._forward(w, xn)
         scale = 1.0 / self._y_scale  # d(target units)/d(normalized output)
-        err = (yn - tn) * scale  # (n, s) in target units
+        err = (yn - tn) * scale
         if not need_jacobian:
             return err, None
         _, _, w2, _ = self._unpack(w)
         n, r = xn.shape
         h, s = self.hidden_layer_size, self._n_out
-        n_par = h * r + h + s * h + s
-        if getattr(self, "_jac_buffer", None) is None or self._jac_buffer.shape != (n, s, n_par):
-            self._jac_buffer = np.zeros((n, s, n_par))
-        jac = self._jac_buffer
+        jac = np.zeros((n, s, h * r + h + s * h + s))
         # back[n, s, j]: d(output s)/d(hidden pre-activation j), in target units.
         back = dhidden[:, np.newaxis, :] * (w2 * scale[:, np.newaxis])[np.newaxis]
         jac[:, :, : h * r] = (back[:, :, :, np.newaxis] * xn[:, np.newaxis, np.newaxis, :]).reshape(n, s, h * r)
@@ -199,7 +216,56 @@ class LMRegressor(MultiOutputRegressor):
             start = h * r + h + k * h
             jac[:, k, start: start + h] = hidden * scale[k]
             jac[:, k, h * r + h + s * h + k] = scale[k]
-        return err, jac.reshape(n * s, n_par)
+        return err, jac.reshape(n * s, -1)
+
+    def _layout(self, r: int) -> dict:
+        # Positions in w of the hidden parameters ordered (neuron j, input i; i = r the bias)
+        # and of each output's parameters (hidden weights, then the bias), as index grids.
+        h, s = self.hidden_layer_size, self._n_out
+        hid = np.empty((h, r + 1), dtype=int)
+        hid[:, :r] = np.arange(h * r).reshape(h, r)
+        hid[:, r] = h * r + np.arange(h)
+        hid = hid.ravel()
+        out = np.empty((s, h + 1), dtype=int)
+        out[:, :h] = h * r + h + np.arange(s * h).reshape(s, h)
+        out[:, h] = h * r + h + s * h + np.arange(s)
+        return {"hid": hid, "out": out, "neuron": np.repeat(np.arange(h), r + 1),
+                "hh": np.ix_(hid, hid), "oo": [np.ix_(o, o) for o in out],
+                "ho": [np.ix_(hid, o) for o in out], "oh": [np.ix_(o, hid) for o in out]}
+
+    def _normal_equations(self, w, xt, tn, layout):
+        """Errors, ``JᵀJ`` and ``Jᵀe`` without forming ``J``.
+
+        Output ``k``'s weights touch only its own errors, with derivative ``scale_k·[h, 1]``;
+        a hidden weight ``(j, i)`` touches every output through
+        ``scale_k W2[k, j] h'_j x̃_i``. So, with ``Z[n, (j, i)] = h'_nj x̃_ni`` and
+        ``C = W2ᵀ diag(scale²) W2``, the hidden block is ``(ZᵀZ) ∘ C[j, j']``, output ``k``'s
+        block ``scale_k² H̃ᵀH̃``, and the cross terms ``scale_k² W2[k, j] (ZᵀH̃)``. Outputs do
+        not couple to each other.
+        """
+        _, _, w2, _ = self._unpack(w)
+        hidden, dhidden, yn = self._forward(w, xt[:, :-1])
+        scale = 1.0 / self._y_scale
+        err = (yn - tn) * scale
+        n, h = len(xt), self.hidden_layer_size
+        ht = np.empty((n, h + 1))
+        ht[:, :h], ht[:, h] = hidden, 1.0
+        z = (dhidden[:, :, np.newaxis] * xt[:, np.newaxis, :]).reshape(n, -1)
+        zh, hh = z.T @ ht, ht.T @ ht
+        neuron = layout["neuron"]
+        c = (w2.T * scale**2) @ w2
+        jj = np.zeros((w.size, w.size))
+        jj[layout["hh"]] = (z.T @ z) * c[neuron][:, neuron]
+        je = np.empty(w.size)
+        je[layout["hid"]] = ((dhidden * ((err * scale) @ w2)).T @ xt).ravel()
+        he = ht.T @ err  # (h + 1, s)
+        for k, sk in enumerate(scale):
+            jj[layout["oo"][k]] = sk**2 * hh
+            cross = (sk**2 * w2[k, neuron])[:, np.newaxis] * zh
+            jj[layout["ho"][k]] = cross
+            jj[layout["oh"][k]] = cross.T
+            je[layout["out"][k]] = sk * he[:, k]
+        return err, jj, je
 
     # -- estimator API ---------------------------------------------------------------------
     def fit(self, X, y):
@@ -211,9 +277,9 @@ class LMRegressor(MultiOutputRegressor):
         if self.normalize:
             self._x_min, self._x_scale = self._minmax(X)
             self._y_min, self._y_scale = self._minmax(y2)
-        else:
-            self._x_min, self._x_scale = np.zeros(X.shape[1]), np.full(X.shape[1], 2.0)
-            self._y_min, self._y_scale = np.zeros(self._n_out), np.full(self._n_out, 2.0)
+        else:  # the identity: (x + 1)·1 − 1
+            self._x_min, self._x_scale = np.full(X.shape[1], -1.0), np.ones(X.shape[1])
+            self._y_min, self._y_scale = np.full(self._n_out, -1.0), np.ones(self._n_out)
         xn = (X - self._x_min) * self._x_scale - 1.0
         tn = (y2 - self._y_min) * self._y_scale - 1.0
         n_val = int(round(self.validation_fraction * len(X)))
@@ -222,37 +288,63 @@ class LMRegressor(MultiOutputRegressor):
         order = rng.permutation(len(X))
         val, train = order[:n_val], order[n_val:]
         w1, b1 = nguyen_widrow(self.hidden_layer_size, X.shape[1], rng, self.activation)
+        if not self.normalize:
+            # initnw places the neurons for inputs in [−1, 1]; for raw inputs it maps that
+            # range onto the inputs' own: x̂ = g·x + o with g = 2/(max − min), o = 1 − g·max.
+            lo, hi = X.min(axis=0), X.max(axis=0)
+            gain = 2.0 / np.where(hi > lo, hi - lo, 2.0)
+            b1 = b1 + w1 @ (1.0 - gain * hi)
+            w1 = w1 * gain
         w2 = rng.uniform(-1.0, 1.0, (self._n_out, self.hidden_layer_size))
         b2 = rng.uniform(-1.0, 1.0, self._n_out)
         w = np.concatenate([w1.ravel(), b1, w2.ravel(), b2])
-        self._jac_buffer = None
         with threadpool_limits(limits=1, user_api="blas"):
             self._train(w, xn[train], tn[train], xn[val], tn[val])
-        del self._jac_buffer
         return self
 
-    def _train(self, w, xt, tt, xv, tv) -> None:
+    #: Form the dense Jacobian instead of the structured normal equations (benchmarks only).
+    _dense_jacobian = False
+
+    def _system(self, w, xt, tt, layout):
+        # (errors, JᵀJ, Jᵀe), with J and e in target units.
+        if self._dense_jacobian:
+            err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt)
+            return err, jac.T @ jac, jac.T @ err.ravel()
+        return self._normal_equations(w, xt, tt, layout)
+
+    def _perf(self, w, x, t) -> float:
+        return float(np.mean(self._errors_and_jacobian(w, x, t, False)[0] ** 2))
+
+    def _train(self, w, x_train, tt, xv, tv) -> None:
+        # MATLAB trainlm (R2012b on): stopping tests in this order at the top of each epoch,
+        # then μ raised until a step lowers the MSE without a singular-matrix warning.
+        xt = np.hstack([x_train, np.ones((len(x_train), 1))])
+        layout = self._layout(x_train.shape[1])
+        n_err = tt.size
+        per_error = 1.0 / n_err if self.jacobian_scaling == "mean" else 1.0
         mu = float(self.mu)
-        eye = np.eye(w.size)
-        losses, vlosses, mus, grads = [], [], [], []
+        losses, vlosses, mus, grads, path = [], [], [], [], []
         best_w, best_v, best_epoch, fails = w.copy(), np.inf, 0, 0
         has_val = len(xv) > 0
-        err, jac = self._errors_and_jacobian(w, xt, tt)
+        err, jj, je = self._system(w, xt, tt, layout)
+        jj, je = jj * per_error, je * per_error
         perf = float(np.mean(err**2))
         stop = None
         epoch = 0
         while True:
-            je = jac.T @ err.ravel()
-            grad = 2.0 * float(np.linalg.norm(je))
+            grad = 2.0 * float(np.sqrt(je @ je))
             losses.append(perf)
+            path.append(w)
             mus.append(mu)
             grads.append(grad)
             if has_val:
-                vperf = float(np.mean(self._errors_and_jacobian(w, xv, tv, False)[0] ** 2))
+                vperf = self._perf(w, xv, tv)
                 vlosses.append(vperf)
+                # nntraining.validation: a better validation MSE resets the count, only a
+                # strictly worse one raises it.
                 if vperf < best_v:
                     best_v, best_w, best_epoch, fails = vperf, w.copy(), epoch, 0
-                elif epoch > 0:
+                elif vperf > best_v:
                     fails += 1
             else:
                 best_w, best_epoch = w.copy(), epoch
@@ -268,26 +360,20 @@ class LMRegressor(MultiOutputRegressor):
                 stop = "max_fail"
             if stop:
                 break
-            jj = jac.T @ jac
-            accepted = False
             while mu <= self.mu_max:
-                try:
-                    step = np.linalg.solve(jj + mu * eye, je)
-                except np.linalg.LinAlgError:
-                    step = None
+                step = _solve_damped(jj, mu, je)
                 if step is not None:
                     w_new = w - step
-                    err_new, _ = self._errors_and_jacobian(w_new, xt, tt, False)
-                    perf_new = float(np.mean(err_new**2))
+                    perf_new = self._perf(w_new, x_train, tt)
                     if perf_new < perf:
-                        w, perf = w_new, perf_new
-                        mu *= self.mu_dec
-                        accepted = True
+                        w = w_new
+                        mu = max(mu * self.mu_dec, MU_FLOOR)
                         break
                 mu *= self.mu_inc
             epoch += 1
-            if accepted:
-                err, jac = self._errors_and_jacobian(w, xt, tt)
+            err, jj, je = self._system(w, xt, tt, layout)
+            jj, je = jj * per_error, je * per_error
+            perf = float(np.mean(err**2))
         if not has_val:
             best_w = w
         w1, b1, w2, b2 = self._unpack(best_w)
@@ -298,6 +384,7 @@ class LMRegressor(MultiOutputRegressor):
         self.validation_curve_ = np.array(vlosses)
         self.mu_curve_ = np.array(mus)
         self.gradient_curve_ = np.array(grads)
+        self._path = np.array(path)
         self.n_iter_ = epoch
         self.best_epoch_ = best_epoch
         self.stop_reason_ = stop
@@ -310,3 +397,33 @@ class LMRegressor(MultiOutputRegressor):
         yn = self._forward(self._w, xn)[2]
         y = (yn + 1.0) / self._y_scale + self._y_min
         return self._output(y)
+
+    def staged_predict(self, X):
+        """Outputs for ``X`` of the network at each epoch 0 … ``n_iter_`` (a generator)."""
+        check_is_fitted(self, "coefs_")
+        X = validate_data(self, X, reset=False, dtype=np.float64)
+        xn = (X - self._x_min) * self._x_scale - 1.0
+        for w in self._path:
+            yield self._output((self._forward(w, xn)[2] + 1.0) / self._y_scale + self._y_min)
+
+
+#: trainlm keeps μ at or above this after a decrease (``mu = max(mu*mu_dec, 1e-20)``).
+MU_FLOOR = 1e-20
+
+
+def _solve_damped(jj: np.ndarray, mu: float, je: np.ndarray) -> np.ndarray | None:
+    """``(JᵀJ + μI)⁻¹ Jᵀe`` by Cholesky, or ``None`` where MATLAB's backslash would warn.
+
+    trainlm rejects a step when ``\\`` warns (singular, or reciprocal condition below eps):
+    here when the Cholesky factorization fails or LAPACK's condition estimate is below eps.
+    """
+    a = jj + mu * np.eye(len(je))
+    c, info = scipy.linalg.lapack.dpotrf(a, lower=False, clean=True)
+    if info != 0:
+        return None
+    rcond, info = scipy.linalg.lapack.dpocon(c, np.abs(a).sum(axis=0).max())
+    if info != 0 or not rcond >= np.finfo(float).eps:
+        return None
+    x, info = scipy.linalg.lapack.dpotrs(c, je, lower=False)
+    return x if info == 0 else None
+
