@@ -14,10 +14,19 @@ import numpy as np
 import pandas as pd
 
 from .bench import best_time
-from .geometry import TriceptGeometry
-from .kinematics import inverse_kinematics
+from .geometry import PRESETS, TriceptGeometry
+from .kinematics import ANGLE_LIMIT, check_poses, inverse_kinematics
 from .paper import WORKSPACE
 from .rbf import RADBAS_HALF
+from .validation import (
+    ParameterTypeError,
+    check_choice,
+    check_count,
+    check_geometry,
+    check_random_state,
+    check_real,
+    check_seed,
+)
 
 __all__ = ["closed_form_single", "closed_form_batch", "mlp_single", "rbf_single", "ScaledModel",
            "random_workspace_poses", "trained_pair", "speed_report", "speed_table"]
@@ -28,8 +37,25 @@ _S3 = math.sqrt(3.0)
 def closed_form_single(theta: float, psi: float, c: float, a: float, b: float, d: float):
     """Leg lengths of one pose from the derived Eqs. (10)–(12), in plain ``math`` [mm].
 
-    The controller's implementation: no validation, no arrays, 3 square roots.
+    The controller's implementation: no arrays, 3 square roots. This public form checks its
+    arguments (finite reals, ``|θ|, |ψ| < π/2``, ``c, a, b > 0``); :func:`speed_table` times the
+    same formula without the checks, as a controller would run it.
     """
+    theta = check_real(theta, "theta", minimum=-ANGLE_LIMIT, maximum=ANGLE_LIMIT, exclusive_minimum=True,
+                       exclusive_maximum=True)
+    psi = check_real(psi, "psi", minimum=-ANGLE_LIMIT, maximum=ANGLE_LIMIT, exclusive_minimum=True,
+                     exclusive_maximum=True)
+    c = check_real(c, "c", minimum=0.0, exclusive_minimum=True)
+    a, b, d = _dimensions(a, b, d)
+    return _closed_form_single(theta, psi, c, a, b, d)
+
+
+def _dimensions(a, b, d) -> tuple[float, float, float]:
+    return (check_real(a, "a", minimum=0.0, exclusive_minimum=True),
+            check_real(b, "b", minimum=0.0, exclusive_minimum=True), check_real(d, "d"))
+
+
+def _closed_form_single(theta, psi, c, a, b, d):
     ct, st, cp, sp = math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
     common = a * a / 3 + b * b / 3 + c * c + d * d + 2 * c * d * ct * cp
     q1 = common - 2 * a * b * ct / 3 - 2 * a * c * st / _S3 - 2 * b * d * st * cp / _S3
@@ -45,8 +71,15 @@ def closed_form_single(theta: float, psi: float, c: float, a: float, b: float, d
 
 
 def closed_form_batch(poses: np.ndarray, a: float, b: float, d: float) -> np.ndarray:
-    """The derived Eqs. (10)–(12) vectorized over poses (n, 3) → leg lengths (n, 3) [mm];
-    no validation (use :func:`tricept_nb.inverse_kinematics` for checked input)."""
+    """The derived Eqs. (10)–(12) vectorized over poses (n, 3) → leg lengths (n, 3) [mm].
+
+    Checks its arguments as :func:`tricept_nb.check_poses` does; :func:`speed_table` times the
+    formula without the checks.
+    """
+    return _closed_form_batch(check_poses(poses), *_dimensions(a, b, d))
+
+
+def _closed_form_batch(poses: np.ndarray, a: float, b: float, d: float) -> np.ndarray:
     theta, psi, c = poses[:, 0], poses[:, 1], poses[:, 2]
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
     common = a * a / 3 + b * b / 3 + c * c + d * d + 2 * d * c * ct * cp
@@ -76,13 +109,28 @@ class ScaledModel:
         return self.y_scaler.inverse_transform(self.model.predict(self.x_scaler.transform(poses)))
 
 
+def _preset(geometry_preset) -> TriceptGeometry:
+    return TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+
+
 def _affine(scaler) -> tuple[np.ndarray, np.ndarray]:
     return scaler.scale_, scaler.min_  # x' = x * scale + min
+
+
+def _check_scaled(scaled, name: str, kind: type) -> None:
+    from sklearn.utils.validation import check_is_fitted
+
+    if not isinstance(scaled, ScaledModel) or not isinstance(scaled.model, kind):
+        raise ParameterTypeError(f"{name}={scaled!r:.80} must be a ScaledModel around a fitted {kind.__name__}")
+    check_is_fitted(scaled.model)
 
 
 def mlp_single(scaled: ScaledModel):
     """One-pose evaluation of a :class:`~tricept_nb.mlp.LMRegressor` as plain numpy products,
     with both scalings and ``mapminmax`` folded into the weights."""
+    from .mlp import LMRegressor
+
+    _check_scaled(scaled, "scaled", LMRegressor)
     m = scaled.model
     sx, mx = _affine(scaled.x_scaler)
     sy, my = _affine(scaled.y_scaler)
@@ -105,6 +153,9 @@ def mlp_single(scaled: ScaledModel):
 
 def rbf_single(scaled: ScaledModel):
     """One-pose evaluation of a :class:`~tricept_nb.rbf.NewRBRegressor` in plain numpy."""
+    from .rbf import NewRBRegressor
+
+    _check_scaled(scaled, "scaled", NewRBRegressor)
     m = scaled.model
     sx, mx = _affine(scaled.x_scaler)
     sy, my = _affine(scaled.y_scaler)
@@ -123,7 +174,8 @@ def rbf_single(scaled: ScaledModel):
 
 def random_workspace_poses(n: int, seed: int = 0) -> np.ndarray:
     """``n`` poses drawn uniformly from the paper's workspace box."""
-    rng = np.random.default_rng(seed)
+    n = check_count(n, "n")
+    rng = np.random.default_rng(check_random_state(seed, "seed"))
     return np.column_stack([rng.uniform(*WORKSPACE[k], n) for k in ("theta", "psi", "c")])
 
 
@@ -138,6 +190,15 @@ def speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *
         One row per method: ``one pose [µs]``, ``batch [s]``, both ratios to the closed form, and
         ``max |error| [mm]`` against the exact leg lengths.
     """
+    geometry = check_geometry(geometry)
+    from .mlp import LMRegressor
+    from .rbf import NewRBRegressor
+
+    _check_scaled(mlp, "mlp", LMRegressor)
+    _check_scaled(rbf, "rbf", NewRBRegressor)
+    n_batch = check_count(n_batch, "n_batch")
+    n_single = check_count(n_single, "n_single", maximum=n_batch)
+    repeat = check_count(repeat, "repeat", maximum=1000)
     poses = random_workspace_poses(n_batch, seed)
     exact = inverse_kinematics(poses, geometry)
     singles = poses[:n_single]
@@ -150,8 +211,8 @@ def speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *
     mlp_fast, rbf_fast = mlp_single(mlp), rbf_single(rbf)
     rows = {
         "closed form (10)-(12)": (
-            per_pose(lambda p: closed_form_single(p[0], p[1], p[2], *g)),
-            best_time(lambda: closed_form_batch(poses, *g), repeat),
+            per_pose(lambda p: _closed_form_single(p[0], p[1], p[2], *g)),
+            best_time(lambda: _closed_form_batch(poses, *g), repeat),
         ),
         "inverse_kinematics (checked, general)": (
             per_pose(lambda p: inverse_kinematics(p, geometry)),
@@ -180,6 +241,8 @@ def trained_pair(geometry: TriceptGeometry, seed: int = 0) -> tuple[ScaledModel,
     from .data import make_dataset
     from .experiments import make_split, run_mlp, run_rbf
 
+    geometry = check_geometry(geometry)
+    seed = check_seed(seed)
     df = make_dataset(geometry)
     split = make_split(df, normalized=True, seed=seed)
     return (ScaledModel(run_mlp(df, normalized=True, seed=seed).model, split.x_scaler, split.y_scaler),
@@ -188,6 +251,8 @@ def trained_pair(geometry: TriceptGeometry, seed: int = 0) -> tuple[ScaledModel,
 
 def speed_report(geometry_preset: str, n_batch: int = 10**6, seed: int = 0) -> pd.DataFrame:
     """:func:`speed_table` for a preset, with the networks of :func:`trained_pair`."""
-    geometry = TriceptGeometry.preset(geometry_preset)
+    geometry = _preset(geometry_preset)
+    n_batch = check_count(n_batch, "n_batch")
+    seed = check_seed(seed)
     mlp, rbf = trained_pair(geometry, seed)
     return speed_table(geometry, mlp, rbf, n_batch=n_batch, seed=seed)

@@ -35,6 +35,7 @@ __all__ = [
     "check_str",
     "check_geometry",
     "check_random_state",
+    "check_seed",
     "check_array",
     "check_numbers",
     "check_finite",
@@ -161,6 +162,11 @@ def check_random_state(value, name: str = "random_state"):
         return value
     if isinstance(value, np.random.RandomState):
         return value
+    return check_int(value, name, minimum=0, maximum=2**63 - 1)
+
+
+def check_seed(value, name: str = "seed") -> int:
+    """A seed: an integer ≥ 0 (Python or numpy), as a Python int."""
     return check_int(value, name, minimum=0, maximum=2**63 - 1)
 
 
