@@ -14,12 +14,16 @@ from threadpoolctl import threadpool_limits
 
 from .mlp import LMRegressor
 from .rbf import NewRBRegressor
+from .validation import ParameterTypeError, check_array, check_count, check_int, check_real
 
 __all__ = ["best_time", "lm_vs_scipy", "lm_vs_dense", "newrb_vs_plain"]
 
 
 def best_time(func, repeat: int = 3) -> tuple[float, object]:
     """Best wall time of ``func()`` over ``repeat`` runs [s], and its last result."""
+    if not callable(func):
+        raise ParameterTypeError(f"func={func!r} must be callable")
+    repeat = check_count(repeat, "repeat", maximum=_MAX_REPEAT)
     best, out = np.inf, None
     for _ in range(repeat):
         start = time.perf_counter()
@@ -36,6 +40,8 @@ def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     Jacobian, same budget: ``epochs`` LM iterations here, ``max_nfev = epochs`` for MINPACK
     (with an analytic Jacobian each of its iterations costs one evaluation).
     """
+    x, y = _check_xy(x, y, epochs=(epochs, 1, 10**6), hidden=(hidden, 1, 10**4), seed=(seed, 0, 2**63 - 1),
+                     repeat=(repeat, 1, _MAX_REPEAT))
     from scipy.optimize import least_squares
 
     def ours():
@@ -64,6 +70,20 @@ def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     }
 
 
+_MAX_REPEAT = 1000
+
+
+def _check_xy(x, y, **counts) -> tuple[np.ndarray, np.ndarray]:
+    # The data and the integer options shared by the comparisons below.
+    x = check_array(x, "x", min_rows=2)
+    y = check_array(y, "y", min_rows=2)
+    if len(x) != len(y):
+        raise ValueError(f"x has {len(x)} rows but y has {len(y)}")
+    for name, (value, low, high) in counts.items():
+        check_int(value, name, minimum=low, maximum=high)
+    return x, y
+
+
 class _DenseLM(LMRegressor):
     # The same estimator forming the dense (n·s) × n_par Jacobian and JᵀJ by a matrix product.
     _dense_jacobian = True
@@ -77,6 +97,8 @@ def lm_vs_dense(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     ``curve_rel_diff`` is the largest relative difference of the per-epoch training MSE;
     ``same_mu`` whether μ took the same value at every epoch.
     """
+    x, y = _check_xy(x, y, epochs=(epochs, 1, 10**6), hidden=(hidden, 1, 10**4), seed=(seed, 0, 2**63 - 1),
+                     repeat=(repeat, 1, _MAX_REPEAT))
     kwargs = dict(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed,
                   jacobian_scaling=jacobian_scaling)
     t_ours, ours = best_time(lambda: LMRegressor(**kwargs).fit(x, y), repeat)
@@ -98,6 +120,8 @@ def newrb_vs_plain(x: np.ndarray, y: np.ndarray, *, spread: float, neurons: int 
     Where inputs repeat the two round differently, and on a near-dependent design rounding
     decides the picks: ``same_picks`` counts the agreeing leading picks.
     """
+    x, y = _check_xy(x, y, neurons=(neurons, 1, 10**5), repeat=(repeat, 1, _MAX_REPEAT))
+    spread = check_real(spread, "spread", minimum=0.0, exclusive_minimum=True)
     t_ours, model = best_time(lambda: NewRBRegressor(spread=spread, max_neurons=neurons).fit(x, y), repeat)
     t_plain, plain = best_time(
         lambda: NewRBRegressor(spread=spread, max_neurons=neurons, group_repeats=False).fit(x, y), 1)
