@@ -13,19 +13,26 @@ import time
 import numpy as np
 import pandas as pd
 from sklearn.base import BaseEstimator, RegressorMixin
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
+from ._base import check_fit_data, check_predict_data
 from .data import make_dataset
 from .experiments import make_split
-from .geometry import TriceptGeometry
+from .geometry import PRESETS, TriceptGeometry
 from .kinematics import inverse_kinematics
 from .mlp import LMRegressor
 from .paper import N_SAMPLES
 from .rbf import NewRBRegressor
 from .speed import random_workspace_poses
+from .validation import check_choice, check_count, check_int, check_real, check_seed
 
 __all__ = ["RBFInterpolatorRegressor", "baseline_models", "compare_baselines"]
+
+
+#: Kernels of ``scipy.interpolate.RBFInterpolator``.
+_KERNELS = ("linear", "thin_plate_spline", "cubic", "quintic", "multiquadric", "inverse_multiquadric",
+            "inverse_quadratic", "gaussian")
 
 
 class RBFInterpolatorRegressor(RegressorMixin, BaseEstimator):
@@ -41,7 +48,10 @@ class RBFInterpolatorRegressor(RegressorMixin, BaseEstimator):
     def fit(self, X, y):
         from scipy.interpolate import RBFInterpolator
 
-        X, y = validate_data(self, X, y, multi_output=True, y_numeric=True)
+        check_choice(self.kernel, "kernel", _KERNELS)
+        check_real(self.smoothing, "smoothing", minimum=0.0)
+        check_int(self.degree, "degree", minimum=-1, maximum=10)
+        X, y = check_fit_data(self, X, y)
         unique, index = np.unique(X, axis=0, return_index=True)
         self.n_unique_ = len(unique)
         self.interpolator_ = RBFInterpolator(unique, y[index], kernel=self.kernel,
@@ -50,7 +60,7 @@ class RBFInterpolatorRegressor(RegressorMixin, BaseEstimator):
 
     def predict(self, X):
         check_is_fitted(self, "interpolator_")
-        X = validate_data(self, X, reset=False)
+        X = check_predict_data(self, X)
         return self.interpolator_(X)
 
 
@@ -63,6 +73,7 @@ def baseline_models(seed: int = 0) -> dict[str, object]:
     - scikit-learn's ``MLPRegressor``, two tanh layers of 20, L-BFGS, 2000 iterations;
     - the paper's 3-5-3 LM network (222 epochs) and 20-neuron newrb network (spread 2).
     """
+    seed = check_seed(seed)
     from sklearn.kernel_ridge import KernelRidge
     from sklearn.linear_model import LinearRegression
     from sklearn.neural_network import MLPRegressor
@@ -89,9 +100,11 @@ def compare_baselines(geometry_preset: str, seed: int = 0, n_box: int = 20000,
     ``training="trajectory"`` uses the paper's data set; ``"box"`` the same number of poses
     drawn uniformly from the workspace box (another seed than the box used for scoring).
     """
-    if training not in ("trajectory", "box"):
+    if not isinstance(training, str) or training not in ("trajectory", "box"):
         raise ValueError(f"training={training!r} must be 'trajectory' or 'box'")
-    geometry = TriceptGeometry.preset(geometry_preset)
+    geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+    seed = check_seed(seed)
+    n_box = check_count(n_box, "n_box")
     poses = random_workspace_poses(N_SAMPLES, seed + 1000) if training == "box" else None
     split = make_split(make_dataset(geometry, poses=poses), normalized=True, seed=seed)
     box = random_workspace_poses(n_box, seed)

@@ -14,13 +14,14 @@ import numpy as np
 import pandas as pd
 from threadpoolctl import threadpool_limits
 
-from .geometry import TriceptGeometry
-from .kinematics import forward_kinematics, inverse_kinematics, jacobian
+from .geometry import PRESETS, TriceptGeometry
+from .kinematics import check_poses, forward_kinematics, inverse_kinematics, jacobian
 from .mlp import LMRegressor
 from .paper import N_SAMPLES
 from .rbf import NewRBRegressor
 from .speed import random_workspace_poses
 from .trajectory import minmax_scaler
+from .validation import ParameterTypeError, check_choice, check_count, check_geometry, check_seed
 
 __all__ = ["pose_errors", "newton_summary", "singularity_bins", "Surrogate", "train_surrogates",
            "surrogate_table", "fk_study"]
@@ -28,7 +29,10 @@ __all__ = ["pose_errors", "newton_summary", "singularity_bins", "Surrogate", "tr
 
 def pose_errors(found: np.ndarray, truth: np.ndarray) -> np.ndarray:
     """Largest pose error per sample: max(|Δθ|, |Δψ|) [rad] and |Δc| [mm], shape (n, 2)."""
-    d = np.abs(np.asarray(found) - np.asarray(truth))
+    found, truth = check_poses(found, "found"), check_poses(truth, "truth")
+    if found.shape != truth.shape:
+        raise ValueError(f"found has {len(found)} rows but truth has {len(truth)}")
+    d = np.abs(found - truth)
     return np.column_stack([d[:, :2].max(axis=1), d[:, 2]])
 
 
@@ -40,6 +44,13 @@ def _timed(func):
 
 def newton_summary(geometry: TriceptGeometry, poses: np.ndarray, *, initial=None, n_single: int = 200) -> dict:
     """Newton from the default start (or ``initial``) on the leg lengths of ``poses``."""
+    geometry = check_geometry(geometry)
+    poses = check_poses(poses)
+    n_single = check_count(n_single, "n_single")
+    if initial is not None:
+        initial = check_poses(initial, "initial")
+        if len(initial) != len(poses):
+            raise ValueError(f"initial has {len(initial)} rows but poses has {len(poses)}")
     q = inverse_kinematics(poses, geometry)
     with threadpool_limits(limits=1, user_api="blas"):
         t_batch, res = _timed(lambda: forward_kinematics(q, geometry, initial=initial))
@@ -65,6 +76,9 @@ def newton_summary(geometry: TriceptGeometry, poses: np.ndarray, *, initial=None
 
 def singularity_bins(geometry: TriceptGeometry, poses: np.ndarray, n_bins: int = 5) -> pd.DataFrame:
     """Newton's outcome against the conditioning |det J| at the true pose, in quantile bins."""
+    geometry = check_geometry(geometry)
+    poses = check_poses(poses)
+    n_bins = check_count(n_bins, "n_bins", maximum=max(1, len(poses)))
     q = inverse_kinematics(poses, geometry)
     res = forward_kinematics(q, geometry)
     det = np.abs(np.linalg.det(jacobian(poses, geometry)))
@@ -98,6 +112,11 @@ def train_surrogates(geometry: TriceptGeometry, *, n_train: int = N_SAMPLES, see
     """An LM MLP (``hidden`` neurons, 500 epochs) and a newrb RBF (``neurons``, spread 0.5)
     trained on q → pose over ``n_train`` random poses of the workspace box (not the
     trajectory: chapter 8 shows a trajectory does not cover the workspace)."""
+    geometry = check_geometry(geometry)
+    n_train = check_count(n_train, "n_train", minimum=10)
+    seed = check_seed(seed)
+    check_count(hidden, "hidden", maximum=10**4)
+    check_count(neurons, "neurons", maximum=n_train)
     poses = random_workspace_poses(n_train, seed + 2000)
     q = inverse_kinematics(poses, geometry)
     sq, sp = minmax_scaler(q), minmax_scaler(poses)
@@ -109,6 +128,10 @@ def train_surrogates(geometry: TriceptGeometry, *, n_train: int = N_SAMPLES, see
 
 def surrogate_table(geometry: TriceptGeometry, poses: np.ndarray, surrogates: list[Surrogate]) -> pd.DataFrame:
     """Each surrogate alone, and Newton started from it, against Newton's default start."""
+    geometry = check_geometry(geometry)
+    poses = check_poses(poses)
+    if not isinstance(surrogates, (list, tuple)) or not all(isinstance(s, Surrogate) for s in surrogates):
+        raise ParameterTypeError(f"surrogates={surrogates!r:.80} must be a list of Surrogate")
     q = inverse_kinematics(poses, geometry)
     rows = [{"method": "Newton, default start", **newton_summary(geometry, poses)}]
     for s in surrogates:
@@ -127,7 +150,9 @@ def surrogate_table(geometry: TriceptGeometry, poses: np.ndarray, surrogates: li
 
 def fk_study(geometry_preset: str, n_test: int = 2000, seed: int = 0) -> dict:
     """Everything chapter 9 shows for one preset: Newton, singularity bins, surrogates."""
-    geometry = TriceptGeometry.preset(geometry_preset)
+    geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+    n_test = check_count(n_test, "n_test", minimum=5)
+    seed = check_seed(seed)
     poses = random_workspace_poses(n_test, seed)
     return {
         "surrogates": surrogate_table(geometry, poses, train_surrogates(geometry, seed=seed)),

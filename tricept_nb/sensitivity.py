@@ -17,14 +17,14 @@ from .geometry import TriceptGeometry
 from .kinematics import inverse_kinematics
 from .speed import ScaledModel, random_workspace_poses
 from .trajectory import paper_trajectory
+from .validation import check_count, check_geometry, check_int_sequence
 
 __all__ = ["interpolated_geometries", "angle_dependence", "geometry_sweep"]
 
 
 def interpolated_geometries(n_points: int = 7) -> list[TriceptGeometry]:
     """``n_points`` geometries from ``paper_fit`` (first) to ``machine_size`` (last)."""
-    if isinstance(n_points, bool) or not isinstance(n_points, (int, np.integer)) or n_points < 2:
-        raise ValueError(f"n_points={n_points!r} must be an integer >= 2")
+    n_points = check_count(n_points, "n_points", minimum=2, maximum=1000)
     g0, g1 = TriceptGeometry.paper_fit(), TriceptGeometry.machine_size()
     out = []
     for t in np.linspace(0.0, 1.0, n_points):
@@ -36,6 +36,7 @@ def interpolated_geometries(n_points: int = 7) -> list[TriceptGeometry]:
 def angle_dependence(geometry: TriceptGeometry) -> float:
     """Largest change of any leg along the trajectory when θ and ψ are set to zero [mm]:
     how much of the targets the angles explain."""
+    geometry = check_geometry(geometry)
     x = paper_trajectory().poses
     level = x.copy()
     level[:, :2] = 0.0
@@ -46,6 +47,9 @@ def geometry_sweep(n_points: int = 7, seeds=(0, 1, 2), n_box: int = 5000) -> pd.
     """Test MSE (median over ``seeds``) of both networks on both kinds of data, per geometry,
     and the largest error [mm] of the first seed's normalized-data networks over ``n_box``
     random poses of the workspace box."""
+    n_points = check_count(n_points, "n_points", minimum=2, maximum=1000)
+    seeds = check_int_sequence(seeds, "seeds", minimum=0, max_length=1000)
+    n_box = check_count(n_box, "n_box")
     box = random_workspace_poses(n_box, 7)
     rows = []
     for g in interpolated_geometries(n_points):

@@ -188,10 +188,12 @@ def _numeric_array(value, name: str) -> np.ndarray:
     if kind == "O":
         bad = [v for v in arr.ravel()[:1] if arr.ndim == 0] + [v for v in arr.ravel() if not _is_real(v)][:1]
         if bad:
-            raise ParameterTypeError(f"{name} must hold real numbers, found {bad[0]!r} ({type(bad[0]).__name__})")
+            raise ParameterTypeError(f"{name} must hold real numbers, found {bad[0]!r} (float() argument must be "
+                                     f"a string or a real number, not {type(bad[0]).__name__!r})")
         arr = arr.astype(float)
     elif kind not in "iuf":
-        what = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes"}.get(kind, arr.dtype)
+        what = {"b": "booleans", "c": "complex numbers (Complex data not supported)", "U": "strings",
+                "S": "bytes"}.get(kind, arr.dtype)
         raise ParameterTypeError(f"{name} must hold real numbers, not {what}")
     return np.asarray(arr, dtype=float)
 
@@ -237,13 +239,14 @@ def check_array(value, name: str, *, ncols: int | None = None, columns: Sequence
         cols = f" with columns {tuple(columns)}" if columns else ""
         raise ValueError(f"{name} must have shape {shape}{cols}, got shape {arr.shape}")
     if not min_rows <= arr.shape[0] <= max_rows:
-        raise ValueError(f"{name} has {arr.shape[0]} rows; between {min_rows} and {max_rows} are allowed")
+        raise ValueError(f"{name} has n_samples = {arr.shape[0]} rows; between {min_rows} and {max_rows} "
+                         "are allowed")
     if finite:
         bad = ~np.isfinite(arr)
         if bad.any():
             where = tuple(int(i) for i in np.argwhere(bad)[0])
             col = f" ({columns[where[1]]})" if columns and len(where) > 1 else ""
-            raise ValueError(f"{name}[{', '.join(map(str, where))}]{col} = {arr[where]} is not finite")
+            raise ValueError(f"{name}[{', '.join(map(str, where))}]{col} = {arr[where]} is not finite (NaN or inf)")
     return arr
 
 
@@ -254,7 +257,7 @@ def check_numbers(value, name: str, *, finite: bool = True, max_size: int = 3 * 
         raise ValueError(f"{name} has {arr.size} entries; at most {max_size} are allowed")
     if finite and not np.all(np.isfinite(arr)):
         where = tuple(int(i) for i in np.argwhere(~np.isfinite(arr))[0])
-        raise ValueError(f"{name}{list(where) if where else ''} = {arr[where]} is not finite")
+        raise ValueError(f"{name}{list(where) if where else ''} = {arr[where]} is not finite (NaN or inf)")
     return arr
 
 
