@@ -20,6 +20,7 @@ import secrets
 import signal
 import socket
 import subprocess
+import sys
 import time
 import urllib.request
 from pathlib import Path
@@ -117,7 +118,8 @@ def lab(tmp_path):
             "--LabApp.expose_app_in_browser=True")
     log = tmp_path / "server.log"
     with log.open("w") as fh:
-        server = subprocess.Popen(["make", "--no-print-directory", "-s", "lab", f"LAB_DIR={root}", f"LAB_ARGS={args}"],
+        server = subprocess.Popen(["make", "--no-print-directory", "-s", "lab", f"VENV={sys.prefix}", f"LAB_DIR={root}",
+                                   f"LAB_ARGS={args}"],
                                   cwd=ROOT, env=env, stdout=fh, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                   start_new_session=True)
     try:
