@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
-from ._base import MultiOutputRegressor
+from ._base import MultiOutputRegressor, check_predict_data
+from .validation import LM_PARAMS, check_estimator_params
 
 __all__ = ["LMRegressor", "nguyen_widrow", "JACOBIAN_SCALINGS", "MU_FLOOR"]
 
@@ -151,6 +152,8 @@ class LMRegressor(MultiOutputRegressor):
 
     # -- helpers ---------------------------------------------------------------------------
     def _check_params(self) -> None:
+        check_estimator_params(self, LM_PARAMS)
+
         def integer(name, low):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
@@ -392,7 +395,7 @@ class LMRegressor(MultiOutputRegressor):
     def predict(self, X):
         """Network outputs for ``X``, in target units."""
         check_is_fitted(self, "coefs_")
-        X = validate_data(self, X, reset=False, dtype=np.float64)
+        X = check_predict_data(self, X)
         xn = (X - self._x_min) * self._x_scale - 1.0
         yn = self._forward(self._w, xn)[2]
         y = (yn + 1.0) / self._y_scale + self._y_min
@@ -401,7 +404,7 @@ class LMRegressor(MultiOutputRegressor):
     def staged_predict(self, X):
         """Outputs for ``X`` of the network at each epoch 0 … ``n_iter_`` (a generator)."""
         check_is_fitted(self, "coefs_")
-        X = validate_data(self, X, reset=False, dtype=np.float64)
+        X = check_predict_data(self, X)
         xn = (X - self._x_min) * self._x_scale - 1.0
         for w in self._path:
             yield self._output((self._forward(w, xn)[2] + 1.0) / self._y_scale + self._y_min)

@@ -32,10 +32,11 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 from scipy.spatial.distance import cdist
-from sklearn.utils.validation import check_is_fitted, validate_data
+from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
-from ._base import MultiOutputRegressor
+from ._base import MultiOutputRegressor, check_predict_data
+from .validation import NEWRB_PARAMS, check_estimator_params
 
 __all__ = ["NewRBRegressor", "radbas_design", "solve_output_layer", "RADBAS_HALF",
            "CANDIDATES", "SELECTIONS", "SOLVERS"]
@@ -159,6 +160,8 @@ class NewRBRegressor(MultiOutputRegressor):
         self.group_repeats = group_repeats
 
     def _check_params(self) -> None:
+        check_estimator_params(self, NEWRB_PARAMS)
+
         def positive(name, strict):
             v = getattr(self, name)
             ok = (not isinstance(v, (bool, np.bool_)) and isinstance(v, (int, float, np.integer, np.floating))
@@ -271,14 +274,14 @@ class NewRBRegressor(MultiOutputRegressor):
     def predict(self, X):
         """Network outputs for ``X``."""
         check_is_fitted(self, "coef_")
-        X = validate_data(self, X, reset=False, dtype=np.float64)
+        X = check_predict_data(self, X)
         y = radbas_design(X, self.centres_, self.spread) @ self.coef_ + self.intercept_
         return self._output(y)
 
     def staged_predict(self, X):
         """Outputs for ``X`` of the network after each neuron, as it was grown (a generator)."""
         check_is_fitted(self, "coef_")
-        X = validate_data(self, X, reset=False, dtype=np.float64)
+        X = check_predict_data(self, X)
         a = radbas_design(X, self.centres_, self.spread)
         for k, (coef, intercept) in enumerate(self._path, start=1):
             yield self._output(a[:, :k] @ coef + intercept)

@@ -42,6 +42,9 @@ __all__ = [
     "check_int_sequence",
     "check_real_sequence",
     "check_dataframe",
+    "check_estimator_params",
+    "LM_PARAMS",
+    "NEWRB_PARAMS",
 ]
 
 #: The most rows (poses, samples) any function of the package builds or accepts at once:
@@ -234,10 +237,11 @@ def check_array(value, name: str, *, ncols: int | None = None, columns: Sequence
     arr = _numeric_array(value, name)
     if allow_single and ndim == 2 and arr.ndim == 1:
         arr = arr[np.newaxis, :]
-    shape = f"(n_samples, {ncols})" if ndim == 2 else "(n_samples,)"
+    shape = f"(n_samples, {ncols or 'n_features'})" if ndim == 2 else "(n_samples,)"
     if arr.ndim != ndim or (ndim == 2 and ncols is not None and arr.shape[1] != ncols):
         cols = f" with columns {tuple(columns)}" if columns else ""
-        raise ValueError(f"{name} must have shape {shape}{cols}, got shape {arr.shape}")
+        hint = "; Reshape your data (one row per sample)" if ndim == 2 and arr.ndim == 1 else ""
+        raise ValueError(f"{name} must have shape {shape}{cols}, got shape {arr.shape}{hint}")
     if not min_rows <= arr.shape[0] <= max_rows:
         raise ValueError(f"{name} has n_samples = {arr.shape[0]} rows; between {min_rows} and {max_rows} "
                          "are allowed")
@@ -309,3 +313,41 @@ def check_dataframe(value, name: str, columns: Sequence[str], *, max_rows: int =
     if not 1 <= len(value) <= max_rows:
         raise ValueError(f"{name} has {len(value)} rows; between 1 and {max_rows} are allowed")
     return value
+
+
+#: Hyperparameters of :class:`~tricept_nb.mlp.LMRegressor` by kind: ``("int", cap)`` an
+#: integer up to ``cap``, ``"real"`` a finite real, ``"bool"``, ``"str"``, ``"random_state"``.
+#: Ranges are the estimator's own checks; these refuse the wrong kinds (strings, bools, NaN,
+#: complex) and sizes that would not fit in memory, before any range is compared.
+LM_PARAMS = {
+    "hidden_layer_size": ("int", 10_000), "max_epochs": ("int", 10_000_000), "max_fail": ("int", 10_000_000),
+    "goal": "real", "min_grad": "real", "mu": "real", "mu_dec": "real", "mu_inc": "real", "mu_max": "real",
+    "validation_fraction": "real", "normalize": "bool", "random_state": "random_state", "activation": "str",
+    "jacobian_scaling": "str",
+}
+
+#: Hyperparameters of :class:`~tricept_nb.rbf.NewRBRegressor`, as :data:`LM_PARAMS`.
+NEWRB_PARAMS = {
+    "spread": "real", "goal": "real", "tol": "real", "max_neurons": ("int", MAX_SAMPLES),
+    "group_repeats": "bool", "candidates": "str", "selection": "str", "solver": "str",
+}
+
+
+def check_estimator_params(estimator, kinds: dict) -> None:
+    """Check the kind of each hyperparameter of ``estimator`` named in ``kinds`` (see
+    :data:`LM_PARAMS`); parameters the estimator does not have are skipped."""
+    params = estimator.get_params(deep=False)
+    for name, kind in kinds.items():
+        if name not in params:
+            continue
+        value = params[name]
+        if isinstance(kind, tuple):
+            check_int(value, name, maximum=kind[1])
+        elif kind == "real":
+            check_real(value, name)
+        elif kind == "bool":
+            check_bool(value, name)
+        elif kind == "str":
+            check_str(value, name)
+        elif kind == "random_state":
+            check_random_state(value, name)
