@@ -347,9 +347,14 @@ def numeric_check(poses, geometries: dict):
     import numpy as np
     import pandas as pd
 
-    from .kinematics import inverse_kinematics
+    from .kinematics import check_poses, inverse_kinematics
+    from .validation import ParameterTypeError, check_geometry
 
-    x = np.asarray(poses, dtype=float)
+    x = check_poses(poses)
+    if not isinstance(geometries, dict) or not geometries:
+        raise ParameterTypeError(f"geometries={geometries!r:.80} must be a non-empty dict of name: TriceptGeometry")
+    for name, g in geometries.items():
+        check_geometry(g, f"geometries[{name!r}]")
     args = (theta, psi, c, a, b, d)
     derived_f = sp.lambdify(args, derived_leg_lengths_squared(), "numpy")
     printed_f = sp.lambdify(args, printed_leg_lengths_squared(), "numpy")
