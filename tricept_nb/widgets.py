@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from .geometry import TriceptGeometry
+from .geometry import TriceptGeometry, check_passive_leg
 from .kinematics import inverse_kinematics
 from .paper import C_RANGE, PSI_RANGE, THETA_RANGE
+from .validation import check_geometry
 
 __all__ = ["mechanism_explorer"]
 
@@ -16,6 +17,8 @@ def mechanism_explorer(geometry: TriceptGeometry, *, passive_leg: str = "fixed")
     The sliders span the paper's workspace (Table 1). Returns the ipywidgets ``interactive``
     object; display it in a notebook.
     """
+    geometry = check_geometry(geometry)
+    check_passive_leg(passive_leg)
     import ipywidgets as w
     import matplotlib.pyplot as plt
     from IPython.display import display
