@@ -139,12 +139,15 @@ def _simplify_trig(expr: sp.Expr) -> sp.Expr:
     return sp.expand(expr)
 
 
-@lru_cache(maxsize=2)
 def derived_leg_lengths_squared(passive_leg: str = "fixed") -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """``q_i² = |A_i − B_i|²`` from the derived joint matrix, simplified: Eqs. (10)–(12)."""
     from .geometry import check_passive_leg
 
-    check_passive_leg(passive_leg)
+    return _derived_leg_lengths_squared(check_passive_leg(passive_leg))
+
+
+@lru_cache(maxsize=2)
+def _derived_leg_lengths_squared(passive_leg: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     joints = derived_joint_matrix() if passive_leg == "fixed" else derived_joint_matrix_rotating()
     diff = joints - base_matrix()
     return tuple(
