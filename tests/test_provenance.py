@@ -66,9 +66,9 @@ def test_corrupt_manifest_is_set_aside_and_rebuilt(figures):
 
 
 def test_manifest_is_strict_json(figures):
-    with pytest.raises(ValueError, match=r"parameter spread=nan is not finite"):
+    with pytest.raises(ValueError, match=r"parameters\['spread'\]=nan is not finite"):
         provenance.set_context("04_rbf", {"spread": float("nan")})
-    with pytest.raises(ValueError, match=r"parameter x=\[inf\] is not finite"):
+    with pytest.raises(ValueError, match=r"parameters\['x'\]=\[inf\] is not finite"):
         provenance.set_context("04_rbf", {"x": [float("inf")]})
     with pytest.raises(TypeError, match="not a JSON value"):
         provenance.set_context("04_rbf", {"x": object()})

@@ -42,6 +42,8 @@ import warnings
 from contextlib import contextmanager
 from pathlib import Path
 
+import numpy as np
+
 from .paths import build_dir
 
 __all__ = ["cached", "code_fingerprint", "cache_key", "library_versions", "prune", "CacheWarning"]
@@ -53,6 +55,7 @@ _PACKAGE_DIR = Path(__file__).resolve().parent
 _MAGIC = b"TRICEPT-CACHE-1\n"
 _DEFAULT_MAX_BYTES = 2 * 1024**3
 _STALE_TMP_S = 3600.0
+_STALE_LOCK_S = 7 * 86400.0
 
 # path -> ((mtime_ns, size), sha256 of the bytes, compiled code or None)
 _SOURCES: dict[Path, tuple[tuple[int, int], str, types.CodeType | None]] = {}
@@ -279,7 +282,12 @@ def prune(max_bytes: int | None = None) -> int:
     Returns the number of files removed.
     """
     if max_bytes is None:
-        max_bytes = int(os.environ.get("TRICEPT_CACHE_MAX_BYTES", _DEFAULT_MAX_BYTES))
+        env = os.environ.get("TRICEPT_CACHE_MAX_BYTES", str(_DEFAULT_MAX_BYTES))
+        if not env.isdigit():
+            raise ValueError(f"TRICEPT_CACHE_MAX_BYTES={env!r} must be a number of bytes")
+        max_bytes = int(env)
+    elif isinstance(max_bytes, bool) or not isinstance(max_bytes, (int, np.integer)) or max_bytes < 0:
+        raise TypeError(f"max_bytes={max_bytes!r} must be an integer >= 0 (bytes) or None")
     folder = _folder()
     removed, now, entries = 0, time.time(), []
     for p in folder.iterdir():
@@ -292,12 +300,14 @@ def prune(max_bytes: int | None = None) -> int:
             removed += 1
         elif p.suffix == ".pkl":
             entries.append((st.st_mtime, st.st_size, p))
+        elif p.suffix == ".lock" and now - st.st_mtime > _STALE_LOCK_S and not p.with_suffix(".pkl").exists():
+            p.unlink(missing_ok=True)  # a lock file is empty; only old ones of gone entries go
+            removed += 1
     total = sum(size for _, size, _ in entries)
     for _, size, p in sorted(entries):
         if total <= max_bytes:
             break
         p.unlink(missing_ok=True)
-        p.with_suffix(".lock").unlink(missing_ok=True)
         total -= size
         removed += 1
     return removed

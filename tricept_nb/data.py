@@ -123,7 +123,7 @@ def read_dataset(path: str | Path) -> pd.DataFrame:
         raise ValueError(f"path={str(path)!r} is not a data set CSV: {exc}") from None
     expected = list(_COLUMNS)
     if list(df.columns) != expected:
-        raise ValueError(f"{path} has columns {list(df.columns)}, expected {expected}")
+        raise ValueError(f"path={str(path)!r} has columns {list(df.columns)}, expected {expected}")
     return df
 
 

@@ -124,8 +124,11 @@ def rotation_from_angles(theta, psi) -> np.ndarray:
     """
     theta = check_numbers(theta, "theta")
     psi = check_numbers(psi, "psi")
+    for name, x in (("theta", theta), ("psi", psi)):
+        if x.ndim > 1:
+            raise ValueError(f"{name} must be a number or of shape (n_samples,), got shape {x.shape}")
     try:
-        np.broadcast_shapes(theta.shape, psi.shape)
+        theta, psi = np.broadcast_arrays(theta, psi)
     except ValueError:
         raise ValueError(f"theta of shape {theta.shape} and psi of shape {psi.shape} do not broadcast") from None
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)

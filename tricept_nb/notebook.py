@@ -101,9 +101,9 @@ def check_float(name: str, value, minimum: float | None = None, maximum: float |
 
 def declared_parameters(path: str | Path) -> dict:
     """The names and defaults of a notebook's ``parameters`` cell (via papermill)."""
+    path = _notebook_path(path, "path")
     import papermill as pm
 
-    path = _notebook_path(path, "path")
     return {name: info["default"] for name, info in pm.inspect_notebook(str(path)).items()}
 
 
@@ -135,8 +135,6 @@ def run_notebook(path: str | Path, output: str | Path, parameters: dict | None =
     papermill.PapermillExecutionError
         If another cell fails.
     """
-    import papermill as pm
-
     path = _notebook_path(path, "path")
     if not isinstance(output, (str, Path)):
         raise TypeError(f"output={output!r} must be a str or Path")
@@ -145,12 +143,14 @@ def run_notebook(path: str | Path, output: str | Path, parameters: dict | None =
     if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
                                 or not 0 < timeout < math.inf):
         raise ValueError(f"timeout={timeout!r} must be a positive number of seconds or None")
+    import papermill as pm
+
     parameters = dict(parameters or {})
     known = declared_parameters(path)
     unknown = sorted(set(parameters) - set(known))
     if unknown:
         raise ValueError(
-            f"unknown parameter(s) {unknown} for {path.name}; it declares {sorted(known)}"
+            f"parameters: unknown parameter(s) {unknown} for {path.name}; it declares {sorted(known)}"
         )
     try:
         return pm.execute_notebook(str(path), str(output), parameters=parameters,

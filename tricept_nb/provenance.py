@@ -70,14 +70,14 @@ def _json_parameters(parameters) -> dict:
         raise TypeError(f"parameters={parameters!r} must be a dict of JSON values")
     for key, value in parameters.items():
         if not isinstance(key, str):
-            raise TypeError(f"parameter name {key!r} must be a str")
+            raise TypeError(f"parameters: the name {key!r} must be a str")
         try:
             json.dumps(value, allow_nan=False)
         except ValueError as exc:
-            raise ValueError(f"parameter {key}={value!r} is not finite: the manifest is strict "
+            raise ValueError(f"parameters[{key!r}]={value!r} is not finite: the manifest is strict "
                              "JSON, which has no NaN or infinity") from exc
         except TypeError as exc:
-            raise TypeError(f"parameter {key}={value!r} is not a JSON value: {exc}") from exc
+            raise TypeError(f"parameters[{key!r}]={value!r} is not a JSON value: {exc}") from exc
     return json.loads(json.dumps(parameters, allow_nan=False))
 
 
@@ -123,12 +123,18 @@ def commit() -> str:
 def staged_path(path: Path) -> Path:
     """Where to write the figure whose final place is ``path``: ``path`` itself outside a
     kernel; in a kernel, a staging folder whose files :func:`finish` moves into place."""
-    path = Path(path)
+    path = _check_path(path)
     if _kernel() is None:
         return path
     if _RUN["staging"] is None or not Path(_RUN["staging"]).exists():
         _RUN["staging"] = tempfile.mkdtemp(prefix=".staging-", dir=path.parent)
     return Path(_RUN["staging"]) / path.name
+
+
+def _check_path(path) -> Path:
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"path={path!r} must be a str or Path, not {type(path).__name__}")
+    return Path(path)
 
 
 @contextmanager
@@ -190,8 +196,12 @@ def record(name: str, path: Path) -> dict:
     The figure itself is read from :func:`staged_path` of ``path``. Outside a kernel the
     manifest is updated at once; in a kernel, when the run finishes.
     """
-    path = Path(path)
+    if not isinstance(name, str) or not name or "/" in name:
+        raise TypeError(f"name={name!r} must be a figure name such as 'fig1_mechanism'")
+    path = _check_path(path)
     written = staged_path(path)
+    if not written.is_file():
+        raise ValueError(f"path={str(path)!r}: no figure was written there")
     entry = {
         "file": path.name,
         "notebook": f"notebooks/{_CONTEXT['notebook']}.ipynb" if _CONTEXT["notebook"] else None,
