@@ -15,7 +15,7 @@ from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ._base import MultiOutputRegressor, check_predict_data
-from .validation import LM_PARAMS, check_estimator_params
+from .validation import LM_PARAMS, ParameterTypeError, check_choice, check_count, check_estimator_params
 
 __all__ = ["LMRegressor", "nguyen_widrow", "JACOBIAN_SCALINGS", "MU_FLOOR"]
 
@@ -47,6 +47,11 @@ def nguyen_widrow(n_hidden: int, n_inputs: int, rng: np.random.Generator,
     W : ndarray, shape (n_hidden, n_inputs)
     b : ndarray, shape (n_hidden,)
     """
+    n_hidden = check_count(n_hidden, "n_hidden", maximum=LM_PARAMS["hidden_layer_size"][1])
+    n_inputs = check_count(n_inputs, "n_inputs", maximum=100_000)
+    if not isinstance(rng, np.random.Generator):
+        raise ParameterTypeError(f"rng={rng!r} must be a numpy.random.Generator")
+    check_choice(activation, "activation", _ACTIVATIONS)
     magnitude = 0.7 * n_hidden ** (1.0 / n_inputs)
     direction = rng.uniform(-1.0, 1.0, (n_hidden, n_inputs))
     norms = np.linalg.norm(direction, axis=1, keepdims=True)

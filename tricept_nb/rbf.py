@@ -36,7 +36,7 @@ from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ._base import MultiOutputRegressor, check_predict_data
-from .validation import NEWRB_PARAMS, check_estimator_params
+from .validation import NEWRB_PARAMS, check_array, check_choice, check_estimator_params, check_real
 
 __all__ = ["NewRBRegressor", "radbas_design", "solve_output_layer", "RADBAS_HALF",
            "CANDIDATES", "SELECTIONS", "SOLVERS"]
@@ -53,6 +53,10 @@ def radbas_design(X: np.ndarray, centres: np.ndarray, spread: float) -> np.ndarr
 
     Distances from differences, as MATLAB's ``dist``: a sample's distance to itself is 0.
     """
+    X, centres = check_array(X, "X"), check_array(centres, "centres")
+    if X.shape[1] != centres.shape[1]:
+        raise ValueError(f"centres have {centres.shape[1]} features but X has {X.shape[1]}")
+    spread = check_real(spread, "spread", minimum=0.0, exclusive_minimum=True)
     return np.exp(-(cdist(X, centres) * (RADBAS_HALF / spread)) ** 2)
 
 
@@ -77,6 +81,10 @@ def solve_output_layer(a: np.ndarray, t: np.ndarray, solver: str = "qr"
     rank : int
         The numerical rank the solver found for ``[a, 1]``.
     """
+    a, t = check_array(a, "a"), check_array(t, "t")
+    if len(a) != len(t):
+        raise ValueError(f"a has {len(a)} rows but t has {len(t)}")
+    check_choice(solver, "solver", SOLVERS)
     design = np.hstack([a, np.ones((a.shape[0], 1))])
     if solver == "lstsq":
         coef, _, rank, _ = np.linalg.lstsq(design, t, rcond=None)
