@@ -19,6 +19,19 @@ from .mlp import LMRegressor
 from .paper import MLP, RBF
 from .rbf import NewRBRegressor
 from .trajectory import minmax_scaler
+from .validation import (
+    LM_PARAMS,
+    NEWRB_PARAMS,
+    check_bool,
+    check_count,
+    check_dataframe,
+    check_int_sequence,
+    check_numbers,
+    check_real,
+    check_real_sequence,
+    check_results,
+    check_seed,
+)
 
 __all__ = ["Split", "make_split", "RunResult", "run_mlp", "run_rbf", "run_seeds", "seed_summary",
            "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table",
@@ -40,6 +53,9 @@ class Split:
 
 def make_split(df: pd.DataFrame, *, normalized: bool, seed: int) -> Split:
     """Split ``df`` with dividerand(seed) and scale it to [0, 1] if ``normalized``."""
+    df = check_dataframe(df, "df", (*INPUT_COLUMNS, *TARGET_COLUMNS))
+    normalized = check_bool(normalized, "normalized")
+    seed = check_seed(seed)
     x = df[list(INPUT_COLUMNS)].to_numpy()
     y = df[list(TARGET_COLUMNS)].to_numpy()
     labels = dividerand(len(df), seed)
@@ -87,6 +103,8 @@ def run_mlp(df: pd.DataFrame, *, normalized: bool, seed: int, epochs: int = MLP[
     ``jacobian_scaling`` picks the MATLAB generation (see :class:`~tricept_nb.mlp.LMRegressor`).
     """
     split = make_split(df, normalized=normalized, seed=seed)
+    epochs = check_count(epochs, "epochs", minimum=0, maximum=LM_PARAMS["max_epochs"][1])
+    hidden = check_count(hidden, "hidden", maximum=LM_PARAMS["hidden_layer_size"][1])
     model = LMRegressor(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed,
                         jacobian_scaling=jacobian_scaling)
     model.fit(split.x_train, split.y_train)
@@ -107,6 +125,8 @@ def run_rbf(df: pd.DataFrame, *, normalized: bool, seed: int, spread: float | No
     split = make_split(df, normalized=normalized, seed=seed)
     if spread is None:
         spread = RBF["spread_normalized"] if normalized else RBF["spread_real"]
+    spread = check_real(spread, "spread", minimum=0.0, exclusive_minimum=True)
+    neurons = check_count(neurons, "neurons", maximum=NEWRB_PARAMS["max_neurons"][1])
     model = NewRBRegressor(spread=spread, max_neurons=neurons, **RBF_VARIANTS[variant])
     model.fit(split.x_train, split.y_train)
     return _result("RBF", "normalized" if normalized else "real", seed, model, split,
@@ -173,6 +193,7 @@ def rbf_range_table(curves: pd.DataFrame, at=(RBF["neurons_at_mse_real"], RBF["m
 
 def seed_summary(results: list[RunResult]) -> pd.DataFrame:
     """Median and range over seeds of train MSE, test MSE and max error, per network and data."""
+    results = check_results(results)
     df = pd.DataFrame([{k: getattr(r, k) for k in
                         ("network", "data", "seed", "train_mse", "test_mse", "max_abs_error_mm")}
                        for r in results])
@@ -182,6 +203,7 @@ def seed_summary(results: list[RunResult]) -> pd.DataFrame:
 
 def comparison_table(results: list[RunResult]) -> pd.DataFrame:
     """The paper's MSE beside ours (median over seeds, with range) and the ratio ours/paper."""
+    results = check_results(results)
     printed = {("MLP", "normalized"): MLP["mse_normalized"], ("MLP", "real"): MLP["mse_real"],
                ("RBF", "normalized"): RBF["mse_normalized"], ("RBF", "real"): RBF["mse_real"]}
     summary = seed_summary(results)
@@ -202,14 +224,20 @@ def comparison_table(results: list[RunResult]) -> pd.DataFrame:
 
 def error_fractions(errors: np.ndarray, thresholds=(1e-5, 1e-4, 1e-2)) -> dict[str, float]:
     """Share of |target − output| below each threshold (Section 4.4), over all outputs."""
-    e = np.abs(np.asarray(errors)).ravel()
+    e = np.abs(check_numbers(errors, "errors")).ravel()
+    thresholds = check_real_sequence(thresholds, "thresholds", minimum=0.0, exclusive_minimum=True)
     return {f"< {t:g}": float(np.mean(e < t)) for t in thresholds}
 
 
 def run_seeds(df: pd.DataFrame, network: str, seeds, **kwargs) -> list[RunResult]:
     """``run_mlp`` or ``run_rbf`` for every seed, on normalized and on real data."""
-    if network not in ("MLP", "RBF"):
+    if not isinstance(network, str) or network not in ("MLP", "RBF"):
         raise ValueError(f"network={network!r} must be 'MLP' or 'RBF'")
+    df = check_dataframe(df, "df", (*INPUT_COLUMNS, *TARGET_COLUMNS))
+    seeds = check_int_sequence(seeds, "seeds", minimum=0)
+    spread = kwargs.get("spread")
+    if isinstance(spread, (tuple, list)):
+        check_real_sequence(spread, "spread", length=2, minimum=0.0, exclusive_minimum=True)
     run = run_mlp if network == "MLP" else run_rbf
     return [run(df, normalized=normalized, seed=int(seed), **_per_data(kwargs, normalized))
             for normalized in (True, False) for seed in seeds]
@@ -238,6 +266,7 @@ SECTION_4_4_CLAIMS = (
 def fractions_table(results: list[RunResult]) -> pd.DataFrame:
     """Each Section 4.4 claim beside our share of test errors below its threshold (median and
     range over seeds) and the verdict."""
+    results = check_results(results)
     rows = []
     for net, data, threshold, claim, holds in SECTION_4_4_CLAIMS:
         shares = [float(np.mean(np.abs(r.test_errors) < threshold)) for r in results

@@ -43,6 +43,7 @@ __all__ = [
     "check_real_sequence",
     "check_dataframe",
     "check_estimator_params",
+    "check_results",
     "LM_PARAMS",
     "NEWRB_PARAMS",
 ]
@@ -351,3 +352,18 @@ def check_estimator_params(estimator, kinds: dict) -> None:
             check_str(value, name)
         elif kind == "random_state":
             check_random_state(value, name)
+
+
+_RESULT_FIELDS = ("network", "data", "seed", "train_mse", "test_mse", "model", "test_errors")
+
+
+def check_results(value, name: str = "results") -> list:
+    """A non-empty list of run results (:class:`tricept_nb.experiments.RunResult`: objects
+    with ``network``, ``data``, ``seed``, the MSEs, ``model`` and ``test_errors``)."""
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ParameterTypeError(f"{name}={value!r:.80} must be a non-empty list of RunResult")
+    for i, r in enumerate(value):
+        missing = [f for f in _RESULT_FIELDS if not hasattr(r, f)]
+        if missing:
+            raise ParameterTypeError(f"{name}[{i}]={r!r:.60} is not a RunResult (no {missing[0]})")
+    return list(value)
