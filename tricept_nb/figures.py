@@ -11,10 +11,19 @@ from matplotlib.figure import Figure
 from .geometry import TriceptGeometry, check_passive_leg
 from .kinematics import check_poses, joint_positions, rotation_from_angles
 from .paths import figures_dir
+from .validation import check_geometry
 
 __all__ = ["mechanism_points", "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels",
            "fig4_input_distribution", "fig5_6_performance", "fig7_error_histograms", "fig_geometry_sweep",
            "save_figure"]
+
+
+def _one_pose(pose) -> np.ndarray:
+    # One pose (θ, ψ, c), checked as tricept_nb.check_poses checks poses.
+    x = check_poses(pose, "pose")
+    if x.shape[0] != 1:
+        raise ValueError(f"pose must be one pose (θ, ψ, c), got {x.shape[0]} rows")
+    return x[0]
 
 
 def mechanism_points(pose, geometry: TriceptGeometry, *, passive_leg: str = "fixed") -> dict:
@@ -32,7 +41,8 @@ def mechanism_points(pose, geometry: TriceptGeometry, *, passive_leg: str = "fix
         (tip of the passive prismatic leg) and ``"P"`` (platform centre), each (3,) [mm].
     """
     check_passive_leg(passive_leg)
-    x = check_poses(np.asarray(pose, dtype=float).reshape(1, 3))[0]
+    check_geometry(geometry)
+    x = _one_pose(pose)
     rot = rotation_from_angles(x[0], x[1])
     ez = np.array([0.0, 0.0, 1.0])
     if passive_leg == "fixed":
@@ -222,7 +232,9 @@ def save_figure(fig: Figure, name: str) -> Path:
     The figure is recorded in ``build/figures/manifest.json`` with the notebook and parameters
     of :func:`tricept_nb.provenance.set_context` and the commit.
     """
-    if not name or "/" in name or name.startswith("."):
+    if not isinstance(fig, Figure):
+        raise TypeError(f"fig={fig!r} must be a matplotlib Figure")
+    if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
         raise ValueError(f"name={name!r} must be a plain file stem such as 'fig1_mechanism'")
     from .provenance import record, staged_path
 
