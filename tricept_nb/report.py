@@ -197,16 +197,25 @@ def _figure_rows(res: dict) -> list[dict]:
     ]
 
 
+def _check_results(results) -> dict:
+    # What chapter_results returns: a dict holding at least these entries.
+    need = ("df", "mlp", "rbf", "fits", "printed_fits", "speed")
+    if not isinstance(results, dict) or any(k not in results for k in need):
+        raise TypeError(f"results must be None or the dict chapter_results() returns (keys {need}), "
+                        f"not {type(results).__name__}")
+    return results
+
+
 def reproduction_table(results: dict | None = None) -> pd.DataFrame:
     """One row per equation, table cell, figure and number of Sections 2–4, with the verdict."""
-    res = chapter_results() if results is None else results
+    res = chapter_results() if results is None else _check_results(results)
     rows = _equation_rows() + _figure_rows(res) + _network_rows(res) + _table_rows(res["df"])
     return pd.DataFrame(rows, columns=["item", "paper", "companion", "verdict"])
 
 
 def timing_table(results: dict | None = None) -> pd.DataFrame:
     """The claims about speed, with this machine's timings (volatile, unlike the other rows)."""
-    res = chapter_results() if results is None else results
+    res = chapter_results() if results is None else _check_results(results)
     speed = res["speed"]
     one = dict(zip(speed["method"], speed["vs closed form (one)"], strict=True))
     batch = dict(zip(speed["method"], speed[[c for c in speed.columns if c.startswith("vs closed form (batch")][0]],
@@ -241,7 +250,9 @@ def figure_manifest_markdown() -> str:
 
 def to_markdown(table: pd.DataFrame) -> str:
     """A DataFrame as a Markdown table (pipes in cells escaped)."""
-    cols = list(table.columns)
+    if not isinstance(table, pd.DataFrame):
+        raise TypeError(f"table={type(table).__name__} must be a pandas DataFrame")
+    cols = [str(c) for c in table.columns]
     out = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for row in table.itertuples(index=False):
         out.append("| " + " | ".join(str(v).replace("|", "\\|").replace("\n", " ") for v in row) + " |")
