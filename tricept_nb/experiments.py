@@ -225,6 +225,8 @@ def comparison_table(results: list[RunResult]) -> pd.DataFrame:
 def error_fractions(errors: np.ndarray, thresholds=(1e-5, 1e-4, 1e-2)) -> dict[str, float]:
     """Share of |target − output| below each threshold (Section 4.4), over all outputs."""
     e = np.abs(check_numbers(errors, "errors")).ravel()
+    if not e.size:
+        raise ValueError("errors is empty: no share of nothing")
     thresholds = check_real_sequence(thresholds, "thresholds", minimum=0.0, exclusive_minimum=True)
     return {f"< {t:g}": float(np.mean(e < t)) for t in thresholds}
 
