@@ -100,3 +100,26 @@ def test_wheel_installs_alone_and_runs(wheel_dir):
                env={"PATH": "/usr/bin:/bin", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"})
     assert "wheel smoke test passed" in out
     passed.write_text(key)
+
+
+def test_pins_satisfy_the_declared_ranges():
+    """environment.txt pins, with ==, every dependency pyproject.toml declares (and no other but
+    the build backend), each inside its declared range."""
+    import tomllib
+
+    from packaging.requirements import Requirement
+    from packaging.utils import canonicalize_name
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    declared = [Requirement(r) for r in project["project"]["dependencies"]]
+    declared += [Requirement(r) for group in project["project"]["optional-dependencies"].values() for r in group]
+    declared = {canonicalize_name(r.name): r for r in declared if canonicalize_name(r.name) != "tricept-nb"}
+    lines = [line.strip() for line in (ROOT / "environment.txt").read_text().splitlines()]
+    pins = [Requirement(line) for line in lines if line and not line.startswith("#")]
+    assert all(str(r.specifier).startswith("==") and len(r.specifier) == 1 for r in pins), pins
+    pinned = {canonicalize_name(r.name): next(iter(r.specifier)).version for r in pins}
+    build = {canonicalize_name(Requirement(r).name) for r in project["build-system"]["requires"]}
+    assert set(pinned) - build == set(declared)
+    ranges = {**declared, **{canonicalize_name(Requirement(r).name): Requirement(r) for r in project["build-system"]["requires"]}}
+    outside = {name: v for name, v in pinned.items() if v not in ranges[name].specifier}
+    assert not outside, f"pins outside pyproject.toml's ranges: {outside}"
