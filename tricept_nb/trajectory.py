@@ -189,11 +189,11 @@ def fit_durations(n_samples: int = N_SAMPLES, regularization: float = 0.05, roun
     durations : ndarray, shape (31,)
         Real-valued samples per segment, summing to ``n_samples``.
     """
-    from scipy.optimize import least_squares
-
     n_samples = _check_n_samples(n_samples)
     regularization = check_real(regularization, "regularization", minimum=0.0)
     rounds = check_count(rounds, "rounds", maximum=100)
+    from scipy.optimize import least_squares
+
     target = _input_targets()
     scale = np.array([0.01, target[1], 0.01, target[3], 1.0, target[5]])
     n_seg = 2 * len(WAYPOINTS) - 1
