@@ -149,6 +149,7 @@ def rbf_variant_runs(df: pd.DataFrame, seeds, *, neurons: int = RBF["max_neurons
                      ) -> list[RunResult]:
     """:func:`run_rbf` for every variant of :data:`RBF_VARIANTS`, seed and kind of data;
     ``RunResult.network`` carries the variant (``"RBF, stable selection"``)."""
+    check_real_sequence(spread, "spread", length=2, minimum=0.0, exclusive_minimum=True)
     out = []
     for variant in RBF_VARIANTS:
         for r in run_seeds(df, "RBF", seeds, neurons=neurons, spread=spread, variant=variant):
@@ -160,6 +161,7 @@ def rbf_variant_runs(df: pd.DataFrame, seeds, *, neurons: int = RBF["max_neurons
 def rbf_curves(runs: list[RunResult]) -> pd.DataFrame:
     """Training MSE after each neuron, one row per (variant, data, seed, neuron), with the
     number of repeat picks so far."""
+    runs = check_results(runs, "runs")
     rows = []
     for r in runs:
         m = r.model
@@ -174,6 +176,8 @@ def rbf_curves(runs: list[RunResult]) -> pd.DataFrame:
 def rbf_range_table(curves: pd.DataFrame, at=(RBF["neurons_at_mse_real"], RBF["max_neurons"])) -> pd.DataFrame:
     """The training MSE at ``at`` neurons, per data and variant: range over seeds, beside the
     paper's value, and whether the paper's value lies inside the range over all variants."""
+    curves = check_dataframe(curves, "curves", ("variant", "data", "seed", "neurons", "train MSE", "repeat picks"))
+    at = check_int_sequence(at, "at", minimum=1)
     printed = {"normalized": RBF["mse_normalized"], "real": RBF["mse_real"]}
     rows = []
     for data in ("normalized", "real"):
