@@ -22,6 +22,7 @@ from .trajectory import minmax_scaler
 from .validation import (
     LM_PARAMS,
     NEWRB_PARAMS,
+    check_array,
     check_bool,
     check_count,
     check_dataframe,
@@ -34,7 +35,8 @@ from .validation import (
 )
 
 __all__ = ["Split", "make_split", "RunResult", "run_mlp", "run_rbf", "run_seeds", "seed_summary",
-           "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table",
+           "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table", "performance_curves",
+           "input_repeats", "rbf_range_verdicts",
            "comparison_table", "error_fractions", "fractions_table", "SECTION_4_4_CLAIMS"]
 
 
@@ -174,25 +176,75 @@ def rbf_curves(runs: list[RunResult]) -> pd.DataFrame:
 
 
 def rbf_range_table(curves: pd.DataFrame, at=(RBF["neurons_at_mse_real"], RBF["max_neurons"])) -> pd.DataFrame:
-    """The training MSE at ``at`` neurons, per data and variant: range over seeds, beside the
-    paper's value, and whether the paper's value lies inside the range over all variants."""
+    """The training MSE at ``at`` neurons: its range over seeds per data kind and variant, one
+    row each, beside the paper's value (a network that stopped early keeps its last MSE)."""
     curves = check_dataframe(curves, "curves", ("variant", "data", "seed", "neurons", "train MSE", "repeat picks"))
     at = check_int_sequence(at, "at", minimum=1)
     printed = {"normalized": RBF["mse_normalized"], "real": RBF["mse_real"]}
     rows = []
     for data in ("normalized", "real"):
+        sub = curves[curves.data == data]
         for n in at:
-            # A network that stopped early keeps its last MSE.
-            sub = curves[curves.data == data]
             last = sub[sub.neurons <= n].sort_values("neurons").groupby(["variant", "seed"], sort=False).last()
-            row = {"data": data, "neurons": n, "paper MSE": printed[data]}
-            for variant, grp in last.groupby(level="variant", sort=False):
-                row[variant] = f"{grp['train MSE'].min():.2g} – {grp['train MSE'].max():.2g}"
-            lo, hi = last["train MSE"].min(), last["train MSE"].max()
-            row["all variants"] = f"{lo:.2g} – {hi:.2g}"
-            row["paper inside"] = bool(lo <= printed[data] <= hi)
-            rows.append(row)
+            for variant, grp in sorted(last.groupby(level="variant", sort=False),
+                                       key=lambda item: list(RBF_VARIANTS).index(item[0])):
+                rows.append({"data": data, "neurons": n, "variant": variant, "paper MSE": printed[data],
+                             "min": float(grp["train MSE"].min()), "max": float(grp["train MSE"].max()),
+                             "repeat picks (max)": int(grp["repeat picks"].max())})
     return pd.DataFrame(rows)
+
+
+def rbf_range_verdicts(table: pd.DataFrame) -> pd.DataFrame:
+    """Per data kind and neuron count: the range over all variants and seeds, whether the
+    paper's MSE lies inside it, and which variants reach it (their best seed at or below it)."""
+    table = check_dataframe(table, "table", ("data", "neurons", "variant", "paper MSE", "min", "max"))
+    rows = []
+    for (data, n), grp in table.groupby(["data", "neurons"], sort=False):
+        paper = float(grp["paper MSE"].iloc[0])
+        lo, hi = float(grp["min"].min()), float(grp["max"].max())
+        rows.append({"data": data, "neurons": int(n), "paper MSE": paper, "min": lo, "max": hi,
+                     "paper inside": bool(lo <= paper <= hi),
+                     "reached by": ", ".join(grp.loc[grp["min"] <= paper, "variant"]) or "none"})
+    return pd.DataFrame(rows)
+
+
+def performance_curves(df: pd.DataFrame, results: list[RunResult], data: str) -> dict:
+    """Training and test MSE after each epoch (MLP) or neuron (RBF), one row per seed.
+
+    Returns a dict: ``step`` (epochs from 0, or neurons from 1), ``train`` and ``test``
+    (n_seeds × n_steps, NaN past a run's end), ``validation`` and ``kept`` of the first seed
+    (an MLP's validation curve and kept epoch; empty and None for the RBF), ``seeds``.
+    """
+    df = check_dataframe(df, "df", (*INPUT_COLUMNS, *TARGET_COLUMNS))
+    results = check_results(results)
+    if not isinstance(data, str) or data not in ("normalized", "real"):
+        raise ValueError(f"data={data!r} must be 'normalized' or 'real'")
+    runs = [r for r in results if r.data == data]
+    if not runs:
+        raise ValueError(f"data={data!r}: no run of that kind among the results")
+    length = max(len(r.model.loss_curve_) for r in runs)
+    train = np.full((len(runs), length), np.nan)
+    test = np.full((len(runs), length), np.nan)
+    for i, r in enumerate(runs):
+        split = make_split(df, normalized=data == "normalized", seed=r.seed)
+        train[i, : len(r.model.loss_curve_)] = r.model.loss_curve_
+        for k, pred in enumerate(r.model.staged_predict(split.x_test)):
+            test[i, k] = np.mean((pred - split.y_test) ** 2)
+    m = runs[0].model
+    is_mlp = hasattr(m, "validation_curve_")
+    return {"step": np.arange(length) + (0 if is_mlp else 1), "train": train, "test": test,
+            "validation": m.validation_curve_ if is_mlp else np.empty(0),
+            "kept": m.best_epoch_ if is_mlp else None, "seeds": [r.seed for r in runs],
+            "unit": "mm²" if data == "real" else "normalized²", "kind": "epoch" if is_mlp else "neurons"}
+
+
+def input_repeats(x: np.ndarray) -> dict:
+    """How often the rows of ``x`` repeat: ``rows``, ``distinct``, ``largest`` (the most
+    repeated input's count), ``repeated_inputs`` (inputs seen more than once) and the rows they
+    hold (``rows_in_repeats``)."""
+    _, counts = np.unique(check_array(x, "x"), axis=0, return_counts=True)
+    return {"rows": int(counts.sum()), "distinct": int(counts.size), "largest": int(counts.max()),
+            "repeated_inputs": int(np.sum(counts > 1)), "rows_in_repeats": int(counts[counts > 1].sum())}
 
 
 def seed_summary(results: list[RunResult]) -> pd.DataFrame:

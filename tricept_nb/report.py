@@ -33,10 +33,13 @@ def chapter_results() -> dict:
     df = make_dataset(TriceptGeometry.paper_fit(), N_SAMPLES)
     from .speed import speed_report
 
+    spreads = (RBF["spread_normalized"], RBF["spread_real"])
     return {
         "df": df,
         "mlp": cached(ex.run_seeds, df, "MLP", SEEDS, epochs=222, hidden=5),
-        "rbf": cached(ex.run_seeds, df, "RBF", SEEDS, neurons=20, spread=(2.0, 200.0)),
+        "mlp_sum": cached(ex.run_seeds, df, "MLP", SEEDS, epochs=222, hidden=5, jacobian_scaling="sum"),
+        "rbf": cached(ex.run_seeds, df, "RBF", SEEDS, neurons=20, spread=spreads),
+        "rbf_variants": cached(ex.rbf_variant_runs, df, SEEDS, neurons=20, spread=spreads),
         "fits": cached(fit_geometry, equations="derived", passive_leg="fixed"),
         "printed_fits": cached(fit_geometry, equations="printed", passive_leg="fixed"),
         "speed": cached(speed_report, "paper_fit", n_batch=1000000, seed=0),
@@ -121,18 +124,34 @@ def _kink(curve: np.ndarray, start: int) -> int:
     return int(np.argmax(np.abs(np.diff(slope[start:]))) + start + 1)
 
 
+def _mse_range_row(item: str, paper: float, values, what: str, link: str) -> dict:
+    lo, hi = float(np.min(values)), float(np.max(values))
+    inside = lo <= paper <= hi
+    side = "inside" if inside else ("below" if paper < lo else "above")
+    return {"item": item, "paper": _g(paper),
+            "companion": f"{what}: {lo:.2g} – {hi:.2g}; the paper's value lies {side} the range ({link})",
+            "verdict": REPRODUCED if inside else DIFFERS}
+
+
 def _network_rows(res: dict) -> list[dict]:
-    table = ex.comparison_table(res["mlp"] + res["rbf"])
     rows = []
-    for r in table.itertuples(index=False):
-        ratio = r[table.columns.get_loc("test / paper")]
-        test = r[table.columns.get_loc("test MSE (median)")]
-        spread = r[table.columns.get_loc("test MSE range")]
-        rows.append({
-            "item": f"{r.network} MSE, {r.data} data", "paper": _g(r[2]),
-            "companion": f"test MSE {test:.3g} (median of {len(SEEDS)} seeds, range {spread}), {ratio:.2g}× the paper",
-            "verdict": "same order" if 0.1 <= ratio <= 10 else DIFFERS + " (reconstructed data and geometry)",
-        })
+    for data, key in (("normalized", "mse_normalized"), ("real", "mse_real")):
+        tests = [r.test_mse for runs in (res["mlp"], res["mlp_sum"]) for r in runs if r.data == data]
+        rows.append(_mse_range_row(f"MLP MSE, {data} data", MLP[key], tests,
+                                   f"test MSE over {len(SEEDS)} seeds and both trainlm scalings",
+                                   "chapter 3, Which trainlm"))
+    curves = ex.rbf_curves(res["rbf_variants"])
+    ranges = ex.rbf_range_table(curves)
+    for data, key, n in (("normalized", "mse_normalized", RBF["max_neurons"]),
+                         ("real", "mse_real", RBF["neurons_at_mse_real"])):
+        sub = ranges[(ranges.data == data) & (ranges.neurons == n)]
+        row = _mse_range_row(f"RBF MSE, {data} data, {n} neurons", RBF[key], list(sub["min"]) + list(sub["max"]),
+                             f"training MSE over {len(SEEDS)} seeds and {len(sub)} newrb variants",
+                             "chapter 4, What the numerics decide")
+        reach = sub.loc[sub["min"] <= RBF[key], "variant"].tolist()
+        if reach:
+            row["companion"] += "; reached by: " + ", ".join(reach)
+        rows.append(row)
     mlp_n = next(r for r in res["mlp"] if r.data == "normalized" and r.seed == 0).model
     rows.append({"item": "MLP curve, Section 4.2", "paper": "rapid fall over the first 10 epochs, then mild slope",
                  "companion": f"MSE falls {mlp_n.loss_curve_[0] / mlp_n.loss_curve_[10]:.3g}× in 10 epochs, "
@@ -142,21 +161,15 @@ def _network_rows(res: dict) -> list[dict]:
                  "companion": "largest change of slope of log MSE after epoch 20, per seed: epochs "
                               + ", ".join(str(_kink(r.model.loss_curve_, 20)) for r in res["mlp"] if r.data == "normalized")
                               + "; each where μ drops by a decade", "verdict": "run-dependent, not a property of the method"})
-    rbf_n = next(r for r in res["rbf"] if r.data == "normalized" and r.seed == 0).model
-    drops = -np.diff(np.log10(rbf_n.loss_curve_))
-    rows.append({"item": "RBF breakpoint, Section 4.2", "paper": f"sharp fall at neurons 1–2, breakpoint at "
-                 f"{RBF['breakpoint_neuron_normalized']}, nothing gained beyond 20",
-                 "companion": f"sharp fall to neuron 3, then the largest drop after neuron 4 at neuron "
-                              f"{int(np.argmax(drops[3:]) + 5)}; design rank stops growing at "
-                              f"{int(rbf_n.rank_curve_.max()) - 1} neurons",
-                 "verdict": "shape reproduced; the plateau is rank loss"})
-    rbf_r = next(r for r in res["rbf"] if r.data == "real" and r.seed == 0).model
-    full = int(np.sum(rbf_r.rank_curve_ == np.arange(2, rbf_r.n_iter_ + 2)))
-    rows.append({"item": "RBF real data, Section 4.3", "paper": f"MSE {RBF['mse_real']:g} at 14 neurons, no change after",
-                 "companion": f"the output-layer design loses rank after {full} neurons (rank "
-                              f"{int(rbf_r.rank_curve_[-1])} of {rbf_r.n_iter_ + 1}); MSE flat from there at "
-                              f"{rbf_r.loss_curve_[-1]:.3g}",
-                 "verdict": "plateau reproduced, level differs; the plateau is rank loss, not convergence"})
+    default = curves[curves.variant == "toolbox"]
+    repeats = default.groupby(["data", "seed"])["repeat picks"].max()
+    rows.append({"item": "RBF plateau, Sections 4.2–4.3", "paper": "no change after 14 neurons (real data); "
+                 f"nothing gained beyond {RBF['max_neurons']} (normalized)",
+                 "companion": f"as the toolbox runs it, newrb spends {int(repeats.min())}–{int(repeats.max())} of "
+                              f"{RBF['max_neurons']} neurons on repeated inputs of the dwelling trajectory and its MSE "
+                              "stays flat while it does; restricted to distinct inputs, or with a stable selection, it "
+                              "keeps improving (chapter 4)",
+                 "verdict": "plateau reproduced as an artefact of repeated rows, not of convergence"})
     for r in ex.fractions_table(res["mlp"] + res["rbf"]).itertuples(index=False):
         rows.append({"item": f"Section 4.4, {r.network} {r.data}", "paper": r.paper,
                      "companion": f"share below the level: {r[3]:.3f} (range {r.range})",
