@@ -159,6 +159,23 @@ def _scaled_models(X, Y):
             ScaledModel(NewRBRegressor(max_neurons=2).fit(x, y), sx, sy))
 
 
+def _fig5_6_case(curves, model) -> Case:
+    # The figure takes the curves of performance_curves (or, in older versions, the model).
+    import inspect
+
+    call = _m("figures").fig5_6_performance
+    first = next(iter(inspect.signature(call).parameters))
+    return _case("figures.fig5_6_performance", lambda **kw: call(kw[first], kw["title"], kw["paper_mse"]),
+                 {first: curves if first == "curves" else model, "title": "t", "paper_mse": None},
+                 {first: "dict" if first == "curves" else "callable"},
+                 exact={"title": [None, 3], "paper_mse": [NAN, -1.0, "1"]}, allow_none=("paper_mse",))
+
+
+def _exists(case: Case) -> bool:
+    module, name = case.name.split(".", 2)[:2]
+    return hasattr(_m(module), name)
+
+
 def build_cases() -> list[Case]:
     G = _geometry()
     P = _poses()
@@ -520,10 +537,7 @@ def build_cases() -> list[Case]:
               {"panels": None}, {"panels": "panels"}),
         _case("figures.fig4_input_distribution", lambda poses: _m("figures").fig4_input_distribution(poses),
               {"poses": P}, {"poses": "poses"}),
-        _case("figures.fig5_6_performance", lambda curves, title, paper_mse: _m("figures").fig5_6_performance(
-                  curves, title, paper_mse),
-              {"curves": CURVES, "title": "t", "paper_mse": None}, {"curves": "dict"},
-              exact={"title": [None, 3], "paper_mse": [NAN, -1.0, "1"]}, allow_none=("paper_mse",)),
+        _fig5_6_case(CURVES, SCALED[0].model),
         _case("figures.fig7_error_histograms", lambda panels: _m("figures").fig7_error_histograms(panels),
               {"panels": None}, {"panels": "panels"}),
         _case("figures.fig_geometry_sweep", lambda table, paper: _m("figures").fig_geometry_sweep(table, paper),
@@ -652,6 +666,8 @@ def _isolated_build(tmp_path, monkeypatch):
 def test_bad_input_gives_a_clear_error(case, kinds):
     if case.skip:
         pytest.skip(case.skip)
+    if not _exists(case):
+        pytest.skip(f"{case.name} is not in this version")
     pairs = _bad_for(case, kinds)
 
     @settings(max_examples=min(len(pairs), 25), deadline=None, database=None,

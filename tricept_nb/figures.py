@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from .geometry import TriceptGeometry, check_passive_leg
 from .kinematics import check_poses, joint_positions, rotation_from_angles
 from .paths import figures_dir
-from .validation import check_geometry
+from .validation import check_dataframe, check_geometry, check_numbers, check_real
 
 __all__ = ["mechanism_points", "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels",
            "fig4_input_distribution", "fig5_6_performance", "fig7_error_histograms", "fig_geometry_sweep",
@@ -106,6 +106,11 @@ def fig1_mechanism_panels(panels) -> Figure:
     ----------
     panels : sequence of (title, pose, geometry, passive_leg)
     """
+    if not isinstance(panels, (list, tuple)) or not panels or not all(
+            isinstance(p, (list, tuple)) and len(p) == 4 for p in panels):
+        raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, pose, geometry, passive_leg)")
+    for _, pose, geometry, leg in panels:
+        _one_pose(pose), check_geometry(geometry, "panels: geometry"), check_passive_leg(leg)
     fig = plt.figure(figsize=(5.5 * len(panels), 5.5))
     for k, (title, pose, geometry, leg) in enumerate(panels):
         ax = fig.add_subplot(1, len(panels), k + 1, projection="3d")
@@ -162,6 +167,12 @@ def fig5_6_performance(model, title: str, paper_mse: float | None = None, ax=Non
         fig, ax = plt.subplots(figsize=(6, 4))
     else:
         fig = ax.figure
+    if not hasattr(model, "loss_curve_"):
+        raise TypeError(f"model={model!r:.60} must be a fitted LMRegressor or NewRBRegressor")
+    if not isinstance(title, str):
+        raise TypeError(f"title={title!r} must be a str")
+    if paper_mse is not None:
+        check_real(paper_mse, "paper_mse", minimum=0.0, exclusive_minimum=True)
     is_mlp = hasattr(model, "validation_curve_")
     x0 = 0 if is_mlp else 1
     steps = np.arange(x0, x0 + len(model.loss_curve_))
@@ -187,6 +198,11 @@ def fig7_error_histograms(panels) -> Figure:
     panels : sequence of (title, errors)
         ``errors`` of any shape; all outputs are pooled.
     """
+    if not isinstance(panels, (list, tuple)) or not panels or not all(
+            isinstance(p, (list, tuple)) and len(p) == 2 for p in panels):
+        raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, errors)")
+    for p in panels:
+        check_numbers(p[1], "panels: errors")
     fig, axes = plt.subplots(2, (len(panels) + 1) // 2, figsize=(12, 8), squeeze=False)
     for ax, (title, errors) in zip(axes.ravel(), panels, strict=False):
         e = np.asarray(errors).ravel()
@@ -210,6 +226,10 @@ def fig_geometry_sweep(table, paper: dict) -> Figure:
     paper : dict
         Column name → the paper's MSE, drawn as dashed lines.
     """
+    columns = [f"{net} {kind}" for net in ("MLP", "RBF") for kind in ("normalized", "real")]
+    check_dataframe(table, "table", ["a [mm]", *columns])
+    if not isinstance(paper, dict) or any(c not in paper for c in columns):
+        raise TypeError(f"paper={paper!r:.60} must map each of {columns} to the paper's MSE")
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     for ax, kind in zip(axes, ("normalized", "real"), strict=True):
         for net, color in (("MLP", "tab:blue"), ("RBF", "tab:green")):
