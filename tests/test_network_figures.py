@@ -57,3 +57,33 @@ def test_fig_rbf_variants_draws_every_variant_and_the_paper_points():
         assert_allclose(lines["stable selection"].get_ydata(), 2 / np.arange(1, 6))
         assert lines["toolbox"].get_linestyle() != lines["stable selection"].get_linestyle()
         assert (lines["paper"].get_xdata()[0], lines["paper"].get_ydata()[0]) == point
+
+
+def test_fig2_draws_each_weight_with_its_magnitude_and_sign():
+    from types import SimpleNamespace
+
+    from tricept_nb.figures import fig2_mlp_diagram
+
+    w1 = np.array([[1.0, -2.0], [0.5, 0.0]])
+    w2 = np.array([[-4.0, 2.0]])
+    model = SimpleNamespace(coefs_=[w1, w2], intercepts_=[np.zeros(2), np.zeros(1)])
+    ax = fig2_mlp_diagram(model, inputs=("a", "b"), outputs=("y",)).axes[0]
+    links = [line for line in ax.get_lines() if len(line.get_xdata()) == 2]
+    widths = sorted(round(line.get_linewidth(), 6) for line in links)
+    # Layer 1 relative to 2, layer 2 relative to 4; the zero weight is not drawn.
+    assert widths == sorted(round(0.3 + 4.0 * v, 6) for v in (0.5, 1.0, 0.25, 1.0, 0.5))
+    colors = sorted(line.get_color() for line in links)
+    assert colors.count("tab:red") == 2 and colors.count("tab:blue") == 3
+
+
+def test_fig3_marks_repeated_centres_hollow():
+    from types import SimpleNamespace
+
+    from tricept_nb.figures import fig3_rbf_diagram
+
+    model = SimpleNamespace(n_iter_=3, centres_=np.array([[0.0, 1.0], [0.0, 1.0], [2.0, 2.0]]),
+                            coef_=np.array([[1.0], [0.0], [-1.0]]), spread=2.0)
+    ax = fig3_rbf_diagram(model, inputs=("a", "b"), outputs=("y",)).axes[0]
+    assert "1 of 3 centres repeat" in ax.get_title()
+    faces = [tuple(c.get_facecolor()[0][:3]) for c in ax.collections if len(c.get_offsets()) == 1]
+    assert faces.count((1.0, 1.0, 1.0)) == 1  # the second neuron only

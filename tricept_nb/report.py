@@ -192,7 +192,9 @@ def _figure_rows(res: dict) -> list[dict]:
     return [
         {"item": "Figure 1", "paper": "Tricept whose passive leg turns with the platform",
          "companion": "redrawn in both models; (8) models a passive leg kept vertical", "verdict": DIFFERS},
-        {"item": "Figures 2, 3", "paper": "network schemes", "companion": "diagrams, no data", "verdict": "nothing to reproduce"},
+        {"item": "Figures 2, 3", "paper": "generic network schemes", "companion":
+         "drawn from the trained networks, weights as line widths and colours (chapters 3, 4)",
+         "verdict": "nothing to reproduce"},
         {"item": "Figure 4", "paper": "distribution of θ, ψ, C", "companion":
          "regenerated from the reconstructed trajectory; the paper's path is not described", "verdict": DIFFERS},
         {"item": "Figures 5a, 5b, 6a, 6b", "paper": "MSE curves", "companion": "regenerated (chapters 3–4)",
