@@ -1,4 +1,5 @@
 import pandas as pd
+import pytest
 
 from tricept_nb import report
 
@@ -40,3 +41,16 @@ def test_manifest_markdown_links_each_figure(tmp_path, monkeypatch):
     save_figure(plt.figure(), "fig5a_mlp_normalized")
     md = report.figure_manifest_markdown()
     assert "{ref}`fig5a_mlp_normalized.png <fig5a_mlp_normalized>`" in md and "notebooks/03_mlp.ipynb" in md
+
+
+def test_verdicts_come_from_one_vocabulary():
+    from tricept_nb import TriceptGeometry, verdicts
+    from tricept_nb.data import make_dataset
+
+    assert report.REPRODUCED == verdicts.REPRODUCED and report.WRONG == verdicts.WRONG
+    assert verdicts.claim_verdict(True) == verdicts.REPRODUCED
+    assert verdicts.claim_verdict(False) == verdicts.DIFFERS
+    with pytest.raises(ValueError, match="verdict='holds'"):
+        verdicts.check_verdict("holds")
+    rows = report._equation_rows() + report._table_rows(make_dataset(TriceptGeometry.paper_fit()))
+    assert {r["verdict"] for r in rows} <= set(verdicts.VERDICTS)

@@ -33,6 +33,7 @@ from .validation import (
     check_results,
     check_seed,
 )
+from .verdicts import claim_verdict
 
 __all__ = ["Split", "make_split", "RunResult", "run_mlp", "run_rbf", "run_seeds", "seed_summary",
            "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table", "performance_curves",
@@ -335,5 +336,5 @@ def fractions_table(results: list[RunResult]) -> pd.DataFrame:
         rows.append({"network": net, "data": data, "paper": claim,
                      f"share below threshold (median of {len(shares)})": med,
                      "range": f"{min(shares):.3f} – {max(shares):.3f}",
-                     "verdict": "holds" if holds(med) else "does not hold"})
+                     "verdict": claim_verdict(bool(holds(med)))})
     return pd.DataFrame(rows)

@@ -21,11 +21,11 @@ from .paper import GOAL_ERROR, MLP, N_SAMPLES, RBF, TABLE1, TABLE2, TABLE_COLUMN
 from .provenance import read_manifest
 from .rbf import NewRBRegressor
 from .reconstruction import fit_geometry
+from .verdicts import DIFFERS, NOT_TESTABLE, REPRODUCED, WRONG, check_verdict, claim_verdict
 
 __all__ = ["chapter_results", "reproduction_table", "timing_table", "figure_manifest_markdown", "to_markdown"]
 
 SEEDS = [0, 1, 2, 3, 4]
-REPRODUCED, DIFFERS, WRONG = "reproduced", "differs", "cannot be right as printed"
 
 
 def chapter_results() -> dict:
@@ -160,7 +160,8 @@ def _network_rows(res: dict) -> list[dict]:
     rows.append({"item": "MLP breakpoint, Section 4.2", "paper": f"a breakpoint at epoch {MLP['breakpoint_epoch_normalized']}",
                  "companion": "largest change of slope of log MSE after epoch 20, per seed: epochs "
                               + ", ".join(str(_kink(r.model.loss_curve_, 20)) for r in res["mlp"] if r.data == "normalized")
-                              + "; each where μ drops by a decade", "verdict": "run-dependent, not a property of the method"})
+                              + "; each where μ drops by a decade: run-dependent, not a property of the method",
+                 "verdict": DIFFERS})
     default = curves[curves.variant == "toolbox"]
     repeats = default.groupby(["data", "seed"])["repeat picks"].max()
     rows.append({"item": "RBF plateau, Sections 4.2–4.3", "paper": "no change after 14 neurons (real data); "
@@ -168,21 +169,23 @@ def _network_rows(res: dict) -> list[dict]:
                  "companion": f"as the toolbox runs it, newrb spends {int(repeats.min())}–{int(repeats.max())} of "
                               f"{RBF['max_neurons']} neurons on repeated inputs of the dwelling trajectory and its MSE "
                               "stays flat while it does; restricted to distinct inputs, or with a stable selection, it "
-                              "keeps improving (chapter 4)",
-                 "verdict": "plateau reproduced as an artefact of repeated rows, not of convergence"})
+                              "keeps improving (chapter 4): the plateau is an artefact of repeated rows, not "
+                              "convergence",
+                 "verdict": REPRODUCED})
     for r in ex.fractions_table(res["mlp"] + res["rbf"]).itertuples(index=False):
         rows.append({"item": f"Section 4.4, {r.network} {r.data}", "paper": r.paper,
                      "companion": f"share below the level: {r[3]:.3f} (range {r.range})",
-                     "verdict": REPRODUCED if r.verdict == "holds" else DIFFERS})
+                     "verdict": r.verdict})
     speed = res["speed"]
     rows.append({"item": "'proper accuracy' (Abstract, Section 5)", "paper": f"goal error {GOAL_ERROR:g}",
                  "companion": "max |error| over the workspace box: " + ", ".join(
                      f"{m} {e:.3g} mm" for m, e in zip(speed["method"], speed["max |error| [mm]"], strict=True)
-                     if "MLP" in m or "RBF" in m),
-                 "verdict": DIFFERS + ": off the training trajectory the networks err by tenths of a mm to mm"})
+                     if "MLP" in m or "RBF" in m) + ": off the training trajectory",
+                 "verdict": DIFFERS})
     rows.append({"item": "goal error, Section 4", "paper": "errors below 1e-3 are 'ideal'",
                  "companion": "1e-3 is compared with MSEs in normalized units and in mm²; 1e-3 mm² is an RMS "
-                              "error of 32 µm, 1e-3 normalized² one of 6 mm", "verdict": "ill-defined"})
+                              "error of 32 µm, 1e-3 normalized² one of 6 mm: one level for two units",
+                 "verdict": WRONG})
     return rows
 
 
@@ -194,16 +197,18 @@ def _figure_rows(res: dict) -> list[dict]:
          "companion": "redrawn in both models; (8) models a passive leg kept vertical", "verdict": DIFFERS},
         {"item": "Figures 2, 3", "paper": "generic network schemes", "companion":
          "drawn from the trained networks, weights as line widths and colours (chapters 3, 4)",
-         "verdict": "nothing to reproduce"},
+         "verdict": NOT_TESTABLE},
         {"item": "Figure 4", "paper": "distribution of θ, ψ, C", "companion":
          "regenerated from the reconstructed trajectory; the paper's path is not described", "verdict": DIFFERS},
-        {"item": "Figures 5a, 5b, 6a, 6b", "paper": "MSE curves", "companion": "regenerated (chapters 3–4)",
-         "verdict": "regenerated; levels as in the MSE rows"},
+        {"item": "Figures 5a, 5b, 6a, 6b", "paper": "MSE curves", "companion":
+         "regenerated with test curves and the spread over seeds (chapters 3–4); levels as in the MSE rows",
+         "verdict": DIFFERS},
         {"item": "Figure 7", "paper": "four error histograms, 7(a)–(b) captioned RBF", "companion":
-         "regenerated; 7(a)–(b) must be the MLP (four simulations, two networks)", "verdict": WRONG + " (caption)"},
+         "regenerated; the caption cannot be right: 7(a)–(b) must be the MLP (four simulations, two networks)",
+         "verdict": WRONG},
         {"item": "Section 4: dimensions", "paper": "not stated", "companion":
          f"fitted to Table 1's extremes: best residual {best:.2g} mm (extremes alone: several solutions); only a "
-         f"{TriceptGeometry.paper_fit().a:.2g} mm platform also matches the means", "verdict": "reconstructed"},
+         f"{TriceptGeometry.paper_fit().a:.2g} mm platform also matches the means", "verdict": NOT_TESTABLE},
         {"item": "Section 4: 4818 samples", "paper": str(N_SAMPLES), "companion": f"{len(res['df'])} samples",
          "verdict": REPRODUCED},
         {"item": "Section 4.1: settings", "paper": f"MLP {MLP['hidden_neurons']} neurons, {MLP['epochs']} epochs; RBF "
@@ -225,6 +230,8 @@ def reproduction_table(results: dict | None = None) -> pd.DataFrame:
     """One row per equation, table cell, figure and number of Sections 2–4, with the verdict."""
     res = chapter_results() if results is None else _check_results(results)
     rows = _equation_rows() + _figure_rows(res) + _network_rows(res) + _table_rows(res["df"])
+    for row in rows:
+        check_verdict(row["verdict"])
     return pd.DataFrame(rows, columns=["item", "paper", "companion", "verdict"])
 
 
@@ -242,13 +249,14 @@ def timing_table(results: dict | None = None) -> pd.DataFrame:
     return pd.DataFrame([
         {"item": "Section 5: speed", "paper": "networks 'considerably faster than robot's normal kinematic calculation'",
          "companion": f"one pose: MLP {one['MLP 3-5-3']:.2f}×, RBF {one['RBF 20 neurons']:.2f}× the closed form's time; "
-                      f"10^6 poses: MLP {batch['MLP 3-5-3']:.2f}×, RBF {batch['RBF 20 neurons']:.2f}×",
-         "verdict": "does not hold: no network is even twice as fast as the exact closed form" if fastest > 0.5
-         else "holds in part: a network is over twice as fast somewhere, at the error above"},
+                      f"10^6 poses: MLP {batch['MLP 3-5-3']:.2f}×, RBF {batch['RBF 20 neurons']:.2f}×"
+                      + ("; no network is even twice as fast as the exact closed form" if fastest > 0.5
+                         else "; a network is over twice as fast somewhere, at the error above"),
+         "verdict": claim_verdict(bool(fastest <= 0.5))},
         {"item": "Section 3: RBF trains faster", "paper": "RBF networks usually train much faster than an MLP",
          "companion": f"fit on the normalized data: newrb (20 neurons) {t_rbf:.2f} s, trainlm (222 epochs) "
                       f"{t_mlp:.2f} s",
-         "verdict": "holds" if t_rbf < 0.5 * t_mlp else "not borne out here"},
+         "verdict": claim_verdict(bool(t_rbf < 0.5 * t_mlp))},
     ])
 
 
