@@ -122,6 +122,10 @@ def rotation_from_angles(theta, psi) -> np.ndarray:
     -------
     R : ndarray, shape (n_samples, 3, 3)
     """
+    return _rotation(*_angles(theta, psi))
+
+
+def _angles(theta, psi) -> tuple[np.ndarray, np.ndarray]:
     theta = check_numbers(theta, "theta")
     psi = check_numbers(psi, "psi")
     for name, x in (("theta", theta), ("psi", psi)):
@@ -131,6 +135,10 @@ def rotation_from_angles(theta, psi) -> np.ndarray:
         theta, psi = np.broadcast_arrays(theta, psi)
     except ValueError:
         raise ValueError(f"theta of shape {theta.shape} and psi of shape {psi.shape} do not broadcast") from None
+    return theta, psi
+
+
+def _rotation(theta: np.ndarray, psi: np.ndarray) -> np.ndarray:
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
     zero = np.zeros_like(ct)
     return np.stack(
@@ -197,9 +205,12 @@ def joint_positions(
         ``A[n, i]`` is joint ``i`` of sample ``n`` [mm].
     """
     check_passive_leg(passive_leg)
-    geometry = check_geometry(geometry)
-    x = check_poses(poses)
-    rot = rotation_from_angles(x[:, 0], x[:, 1])
+    return _joint_positions(check_poses(poses), check_geometry(geometry), passive_leg)
+
+
+def _joint_positions(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str) -> np.ndarray:
+    # joint_positions of checked arguments (Newton calls it many times).
+    rot = _rotation(x[:, 0], x[:, 1])
     local = _local_points(x[:, 2], geometry, passive_leg)
     points = np.einsum("njk,nik->nij", rot, local)
     if passive_leg == "fixed":
@@ -232,11 +243,15 @@ def inverse_kinematics(
     ValueError
         On poses that :func:`check_poses` rejects.
     """
+    check_passive_leg(passive_leg)
     x = check_poses(poses)
-    single = np.ndim(poses) == 1 and x.shape[0] == 1
-    diff = joint_positions(x, geometry, passive_leg=passive_leg) - check_geometry(geometry).base_points()
-    q = np.sqrt(np.einsum("nij,nij->ni", diff, diff))
-    return q[0] if single else q
+    q = _inverse(x, check_geometry(geometry), passive_leg)
+    return q[0] if np.ndim(poses) == 1 and x.shape[0] == 1 else q
+
+
+def _inverse(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str) -> np.ndarray:
+    diff = _joint_positions(x, geometry, passive_leg) - geometry.base_points()
+    return np.sqrt(np.einsum("nij,nij->ni", diff, diff))
 
 
 def jacobian(poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed") -> np.ndarray:
@@ -257,9 +272,11 @@ def jacobian(poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed") ->
         ``J[n, i, k] = ∂q_i/∂x_k``; columns in mm/rad, mm/rad, mm/mm.
     """
     check_passive_leg(passive_leg)
-    geometry = check_geometry(geometry)
-    x = check_poses(poses)
-    rot = rotation_from_angles(x[:, 0], x[:, 1])
+    return _jacobian(check_poses(poses), check_geometry(geometry), passive_leg)
+
+
+def _jacobian(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str) -> np.ndarray:
+    rot = _rotation(x[:, 0], x[:, 1])
     d_theta, d_psi = _rotation_derivatives(x[:, 0], x[:, 1])
     local = _local_points(x[:, 2], geometry, passive_leg)
     points = np.einsum("njk,nik->nij", rot, local)
@@ -291,7 +308,7 @@ def _backtrack(x, step, err_norm, target, geometry, passive_leg, halvings: int =
         valid = ~((np.abs(trial[:, :2]) >= ANGLE_LIMIT).any(axis=1) | (trial[:, 2] <= 0))
         check = todo & valid
         if check.any():
-            e = inverse_kinematics(trial[check], geometry, passive_leg=passive_leg) - target[check]
+            e = _inverse(trial[check], geometry, passive_leg) - target[check]
             better = np.linalg.norm(e, axis=1) < err_norm[check]
             rows = np.flatnonzero(check)[better]
             accepted[rows] = True
@@ -304,7 +321,7 @@ def _backtrack(x, step, err_norm, target, geometry, passive_leg, halvings: int =
     stuck = ~accepted
     trial[stuck] = x[stuck]
     if stuck.any():
-        e = inverse_kinematics(x[stuck], geometry, passive_leg=passive_leg) - target[stuck]
+        e = _inverse(x[stuck], geometry, passive_leg) - target[stuck]
         res[stuck] = np.max(np.abs(e), axis=1)
     return trial, res, accepted
 
@@ -406,15 +423,15 @@ _STARTS = ((0.0, 0.0), (0.25, 0.25), (-0.25, 0.25), (0.25, -0.25), (-0.25, -0.25
 
 def _newton(target, x, geometry, passive_leg, tol, max_iter) -> ForwardKinematicsResult:
     n_iter = np.zeros(target.shape[0], dtype=int)
-    residual = np.max(np.abs(inverse_kinematics(x, geometry, passive_leg=passive_leg) - target), 1)
+    residual = np.max(np.abs(_inverse(x, geometry, passive_leg) - target), 1)
     active = residual > tol
     for _ in range(max_iter):
         if not active.any():
             break
         idx = np.flatnonzero(active)
         xa = x[idx]
-        err = inverse_kinematics(xa, geometry, passive_leg=passive_leg) - target[idx]
-        jac = jacobian(xa, geometry, passive_leg=passive_leg)
+        err = _inverse(xa, geometry, passive_leg) - target[idx]
+        jac = _jacobian(xa, geometry, passive_leg)
         ok = np.abs(np.linalg.det(jac)) > 1e-300
         step = np.zeros_like(xa)
         step[ok] = np.linalg.solve(jac[ok], err[ok][:, :, np.newaxis])[:, :, 0]
