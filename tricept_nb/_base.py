@@ -38,7 +38,8 @@ def check_predict_data(estimator, X) -> np.ndarray:
     """``X`` as a float array for ``estimator.predict`` (real numbers, finite, as many
     features as in ``fit``)."""
     X = check_array(X, "X", min_rows=1)
-    return validate_data(estimator, X, reset=False, dtype=np.float64)
+    # Finite already checked, with the entry named; scikit-learn checks the feature count.
+    return validate_data(estimator, X, reset=False, dtype=np.float64, ensure_all_finite=False)
 
 
 class MultiOutputRegressor(RegressorMixin, BaseEstimator):
