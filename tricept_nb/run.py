@@ -1,6 +1,6 @@
 """Run a notebook with papermill, refusing parameter names the notebook does not declare.
 
-Usage: ``python -m tricept_nb.run INPUT.ipynb OUTPUT.ipynb [-p NAME VALUE]... [--timeout S]``;
+Usage: ``python -m tricept_nb.run INPUT.ipynb OUTPUT.ipynb [-p NAME VALUE]... [-k KERNEL] [--timeout S]``;
 values are read as Python literals where they parse as one (``-p seed 3``,
 ``-p pose "[0.1, 0, 500]"``), else kept as strings.
 
@@ -39,6 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("output")
     parser.add_argument("-p", "--parameter", nargs=2, action="append", default=[],
                         metavar=("NAME", "VALUE"))
+    parser.add_argument("-k", "--kernel", default=None, help="kernel name (default: the notebook's)")
     parser.add_argument("--timeout", type=_timeout, default=DEFAULT_TIMEOUT_S,
                         help="seconds a cell may run (default %(default)s)")
     args = parser.parse_args(argv)
@@ -46,7 +47,8 @@ def main(argv: list[str] | None = None) -> int:
     import papermill as pm
 
     try:
-        run_notebook(args.input, args.output, params, timeout=args.timeout)
+        extra = {"kernel_name": args.kernel} if args.kernel else {}
+        run_notebook(args.input, args.output, params, timeout=args.timeout, **extra)
     except (ValueError, TypeError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
