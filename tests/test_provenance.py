@@ -125,3 +125,23 @@ def test_a_run_that_finishes_commits_its_figures(figures, monkeypatch):
     assert (figures / "fig.png").read_bytes() == b"new"
     assert provenance.read_manifest()["fig"]["parameters"] == {"seed": 1}
     assert not list(figures.glob(".staging-*"))
+
+
+def test_a_notebook_run_commits_its_figures_when_the_kernel_exits(tmp_path, monkeypatch):
+    import nbformat
+
+    from tricept_nb.notebook import run_notebook
+
+    monkeypatch.setenv("TRICEPT_BUILD", str(tmp_path / "build"))
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell(
+        "import matplotlib.pyplot as plt\nfrom tricept_nb import provenance\nfrom tricept_nb.figures import save_figure\n"
+        "provenance.set_context('x', {'run': 1})\nsaved = save_figure(plt.figure(), 'f')\n"
+        "print(saved.exists())")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(nb, tmp_path / "n.ipynb")
+    out = run_notebook(tmp_path / "n.ipynb", tmp_path / "o.ipynb", kernel_name="python3")
+    assert out.cells[0].outputs[0]["text"].strip() == "False"  # staged until the run finishes
+    figures = tmp_path / "build" / "figures"
+    assert (figures / "f.png").exists() and not list(figures.glob(".staging-*"))
+    assert json.loads((figures / "manifest.json").read_text())["f"]["parameters"] == {"run": 1}
