@@ -324,7 +324,10 @@ def test_a_screenshot_of_every_page(seen):
 
 
 if __name__ == "__main__":
-    # `python tests/browser_check.py`: every finding, by page, as JSON (for a quick look).
+    # `python tests/browser_check.py [page.html ...]`: the findings, by page, as JSON.
+    import sys
+
     if BINARY is None:
         raise SystemExit(f"no Chromium found; {INSTALL_HINT}")
-    print(json.dumps(inspect_book(BINARY, PAGES), indent=1, ensure_ascii=False))
+    chosen = [HTML / name for name in sys.argv[1:]] or PAGES
+    print(json.dumps(inspect_book(BINARY, chosen), indent=1, ensure_ascii=False))

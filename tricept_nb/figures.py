@@ -7,11 +7,17 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from .geometry import TriceptGeometry, check_passive_leg
 from .kinematics import check_poses, joint_positions, rotation_from_angles
 from .paths import figures_dir
 from .validation import check_dataframe, check_geometry, check_numbers, check_real
+
+#: Width [in] of a figure that fills the book's text column, and the resolution figures are
+#: drawn at: at these, text in a figure reads at the size of the text around it, and stays sharp.
+COLUMN_WIDTH = 7.0
+DPI = 150
 
 __all__ = ["mechanism_points", "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels",
            "fig4_input_distribution", "fig5_6_performance", "fig7_error_histograms", "fig_geometry_sweep",
@@ -59,30 +65,37 @@ def mechanism_points(pose, geometry: TriceptGeometry, *, passive_leg: str = "fix
 
 
 def fig1_mechanism(
-    pose, geometry: TriceptGeometry, *, passive_leg: str = "fixed", ax=None
+    pose, geometry: TriceptGeometry, *, passive_leg: str = "fixed", ax=None, legend: bool = True
 ) -> Figure:
     """The companion's Figure 1: the Tricept drawn in 3D at one pose.
 
     Base triangle (grey), moving triangle (blue), the three actuated legs A_i B_i (orange) and
-    the passive leg O–C–P (black; dashed: the constant offset d).
+    the passive leg O–C–P (black; dashed: the constant offset d). A moving platform too small
+    to label beside the base (under 15 % of it, as the 0.4 mm one reconstructed in chapter 2) is
+    also drawn enlarged, seen from above, in an inset.
     """
     pts = mechanism_points(pose, geometry, passive_leg=passive_leg)
     if ax is None:
-        fig = plt.figure(figsize=(6, 6))
+        fig = plt.figure(figsize=(COLUMN_WIDTH * 0.75, COLUMN_WIDTH * 0.75), dpi=DPI)
         ax = fig.add_subplot(projection="3d")
     else:
         fig = ax.figure
+    tiny = geometry.a < 0.15 * geometry.b
     base = np.vstack([pts["B"], pts["B"][:1]])
     top = np.vstack([pts["A"], pts["A"][:1]])
     ax.plot(*base.T, color="0.4", lw=2, label="base B1B2B3")
     ax.plot(*top.T, color="tab:blue", lw=2, label="moving platform A1A2A3")
     for i in range(3):
         seg = np.vstack([pts["B"][i], pts["A"][i]])
-        ax.plot(*seg.T, color="tab:orange", lw=3, label="actuated legs q_i" if i == 0 else None)
-        ax.text(*pts["A"][i], f"A{i + 1}", color="tab:blue")
+        ax.plot(*seg.T, color="tab:orange", lw=3, label="actuated legs $q_i$" if i == 0 else None)
+        if not tiny:
+            ax.text(*pts["A"][i], f"A{i + 1}", color="tab:blue")
         ax.text(*pts["B"][i], f"B{i + 1}", color="0.3")
-    ax.plot(*np.vstack([pts["O"], pts["C"]]).T, color="black", lw=2, label="passive leg c")
-    ax.plot(*np.vstack([pts["C"], pts["P"]]).T, color="black", lw=1, ls="--", label="offset d")
+    if tiny:
+        # Three labels on one spot would print over each other: one label, the inset for detail.
+        ax.text(*pts["A"].mean(axis=0), "  A1–A3", color="tab:blue")
+    ax.plot(*np.vstack([pts["O"], pts["C"]]).T, color="black", lw=2, label="passive leg $c$")
+    ax.plot(*np.vstack([pts["C"], pts["P"]]).T, color="black", lw=1, ls="--", label="offset $d$")
     ax.scatter(*np.vstack([pts["O"], pts["C"], pts["P"]]).T, color="black", s=12)
     everything = np.vstack([pts["A"], pts["B"], pts["O"], pts["C"], pts["P"]])
     centre = (everything.max(0) + everything.min(0)) / 2
@@ -90,70 +103,119 @@ def fig1_mechanism(
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_zlabel("z [mm]")
+    ax.set_xlabel("x [mm]", labelpad=-2)
+    ax.set_ylabel("y [mm]", labelpad=-2)
+    ax.set_zlabel("z [mm]", labelpad=-2)
+    ax.tick_params(labelsize="small", pad=0)
     theta, psi, c = np.asarray(pose, dtype=float).ravel()
-    ax.set_title(f"θ = {theta:.3f} rad, ψ = {psi:.3f} rad, c = {c:.1f} mm ({passive_leg} leg)")
-    ax.legend(loc="upper left", fontsize="small")
+    ax.set_title(f"θ = {theta:.3f} rad, ψ = {psi:.3f} rad, c = {c:.1f} mm ({passive_leg} leg)", fontsize="medium")
+    if tiny:
+        _platform_inset(ax, pts)
+    if legend:
+        ax.legend(loc="upper left", fontsize="small")
     return fig
 
 
-def fig1_mechanism_panels(panels) -> Figure:
-    """Several mechanisms side by side.
+def _platform_inset(ax, pts: dict) -> None:
+    """The moving platform seen from above, enlarged, in the upper left of ``ax`` (the far
+    corner of the 3D box, where the mechanism is not)."""
+    box = ax.get_position()
+    inset = ax.figure.add_axes([box.x0 + 0.02 * box.width, box.y0 + 0.64 * box.height,
+                                0.3 * box.width, 0.3 * box.height])
+    xy = pts["A"][:, :2] - pts["P"][:2]
+    ring = np.vstack([xy, xy[:1]])
+    inset.plot(*ring.T, color="tab:blue", lw=1.5)
+    inset.plot(0, 0, "k.", ms=4)
+    for i, (x, y) in enumerate(xy):
+        inset.annotate(f"A{i + 1}", (x, y), xytext=(3, 3), textcoords="offset points", color="tab:blue",
+                       fontsize="x-small")
+    span = np.abs(xy).max() * 1.6
+    inset.set_xlim(-span, span)
+    inset.set_ylim(-span, span)
+    inset.set_aspect("equal")
+    inset.set_xticks([])
+    inset.set_yticks([])
+    side = np.linalg.norm(xy[0] - xy[1])
+    inset.set_title(f"platform, side {side:.2g} mm", fontsize="x-small", pad=2)
+
+
+def fig1_mechanism_panels(panels, *, title: str | None = None) -> Figure:
+    """Several mechanisms side by side, the column's width, with one legend below.
 
     Parameters
     ----------
     panels : sequence of (title, pose, geometry, passive_leg)
+    title : str, optional
+        Above all panels.
     """
     if not isinstance(panels, (list, tuple)) or not panels or not all(
             isinstance(p, (list, tuple)) and len(p) == 4 for p in panels):
         raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, pose, geometry, passive_leg)")
     for _, pose, geometry, leg in panels:
         _one_pose(pose), check_geometry(geometry, "panels: geometry"), check_passive_leg(leg)
-    fig = plt.figure(figsize=(5.5 * len(panels), 5.5))
-    for k, (title, pose, geometry, leg) in enumerate(panels):
-        ax = fig.add_subplot(1, len(panels), k + 1, projection="3d")
-        fig1_mechanism(pose, geometry, passive_leg=leg, ax=ax)
-        if title:
-            ax.set_title(f"{title}\n{ax.get_title()}", fontsize="medium")
-    fig.tight_layout()
+    if not isinstance(panels, (list, tuple)) or not panels or not all(
+            isinstance(p, (list, tuple)) and len(p) == 4 for p in panels):
+        raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, pose, geometry, passive_leg)")
+    for _, pose, geometry, leg in panels:
+        _one_pose(pose), check_geometry(geometry, "panels: geometry"), check_passive_leg(leg)
+    n = len(panels)
+    fig = plt.figure(figsize=(COLUMN_WIDTH, COLUMN_WIDTH / n + 1.0), dpi=DPI)
+    axes = []
+    for k, (label, pose, geometry, leg) in enumerate(panels):
+        ax = fig.add_subplot(1, n, k + 1, projection="3d")
+        axes.append(ax)
+    fig.subplots_adjust(left=0.02, right=0.96, bottom=0.16, top=0.86 if title else 0.92, wspace=0.15)
+    for ax, (label, pose, geometry, leg) in zip(axes, panels, strict=True):
+        fig1_mechanism(pose, geometry, passive_leg=leg, ax=ax, legend=False)
+        if label:
+            ax.set_title(label, fontsize="medium")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize="small", frameon=False)
+    if title:
+        fig.suptitle(title, fontsize="medium")
     return fig
 
 
 def fig1_mechanism_models(pose, geometry: TriceptGeometry) -> Figure:
     """Figure 1 twice, side by side: the model of Eq. (8) (passive leg along z) and the
     mechanism of the paper's Figure 1 (passive leg turning with the platform)."""
+    check_geometry(geometry)
+    theta, psi, c = _one_pose(pose)
     return fig1_mechanism_panels(
-        [("Eq. (8)", pose, geometry, "fixed"), ("Figure 1", pose, geometry, "rotating")]
+        [("Eq. (8): passive leg along z", pose, geometry, "fixed"),
+         ("Figure 1: passive leg turns", pose, geometry, "rotating")],
+        title=f"θ = {theta:.3f} rad, ψ = {psi:.3f} rad, c = {c:.1f} mm; a = {geometry.a:.3g} mm, "
+              f"b = {geometry.b:.4g} mm, d = {geometry.d:.3g} mm",
     )
 
 
 def fig4_input_distribution(poses) -> Figure:
     """The paper's Figure 4, extended: the distribution of θ, ψ and c.
 
-    Top row: histograms; bottom row: each input over the sample index; right: the path in
+    One row per input: its histogram, and its value over the sample index; below, the path in
     (θ, ψ), coloured by c.
     """
     x = check_poses(poses)
-    fig, axes = plt.subplot_mosaic("ABCG;DEFG", figsize=(15, 6),
-                                   gridspec_kw={"width_ratios": [1, 1, 1, 1.3]})
+    fig, axes = plt.subplot_mosaic("AD;BE;CF;GG", figsize=(COLUMN_WIDTH, 9.0), dpi=DPI,
+                                   gridspec_kw={"width_ratios": [1, 2], "height_ratios": [1, 1, 1, 2.2]},
+                                   layout="constrained")
     labels = ("θ [rad]", "ψ [rad]", "c [mm]")
     for k, (h, t) in enumerate((("A", "D"), ("B", "E"), ("C", "F"))):
         axes[h].hist(x[:, k], bins=50, color="tab:blue")
         axes[h].set_xlabel(labels[k])
         axes[h].set_ylabel("samples")
-        axes[t].plot(np.arange(len(x)), x[:, k], lw=1, color="tab:blue")
+        axes[h].yaxis.set_major_locator(MaxNLocator(integer=True, nbins=4))
+        axes[t].plot(np.arange(len(x)), x[:, k], lw=0.8, color="tab:blue")
         axes[t].set_xlabel("sample")
         axes[t].set_ylabel(labels[k])
+        axes[t].xaxis.set_major_locator(MaxNLocator(nbins=5, integer=True))
     sc = axes["G"].scatter(x[:, 0], x[:, 1], c=x[:, 2], s=3, cmap="viridis")
     axes["G"].plot(x[:, 0], x[:, 1], lw=0.3, color="0.6", zorder=0)
     axes["G"].set_xlabel("θ [rad]")
     axes["G"].set_ylabel("ψ [rad]")
     axes["G"].set_aspect("equal")
-    fig.colorbar(sc, ax=axes["G"], label="c [mm]")
-    fig.suptitle(f"Input trajectory: {len(x)} samples")
-    fig.tight_layout()
+    fig.colorbar(sc, ax=axes["G"], label="c [mm]", shrink=0.9)
+    fig.suptitle(f"Input trajectory: {len(x)} samples", fontsize="medium")
     return fig
 
 

@@ -34,6 +34,8 @@ __all__ = [
     "errata_table",
     "errata_markdown",
     "numeric_check",
+    "latex_terms",
+    "latex_equations",
 ]
 
 theta, psi = sp.symbols("theta psi", real=True)
@@ -321,13 +323,16 @@ def errata() -> list[Erratum]:
 
 
 def errata_markdown() -> str:
-    """:func:`errata` as a Markdown table (math in ``$…$``), for display in the book."""
-    head = "| Eq. | term | printed | derived | why |\n|---|---|---|---|---|\n"
-    rows = (
-        f"| {e.equation} | {e.term} | {e.printed} | {e.derived} | {e.explanation} |"
+    """:func:`errata` as a Markdown list (math in ``$…$``), for display in the book.
+
+    One item per erratum, printed form beside derived form: a list, not a table, because the
+    printed and derived entries of (8) are too long to sit side by side in a column.
+    """
+    return "".join(
+        f"- **{e.equation}, {e.term}.** Printed {e.printed}; derived {e.derived}. "
+        f"{e.explanation[:1].upper()}{e.explanation[1:]}.\n"
         for e in errata()
     )
-    return head + "\n".join(rows) + "\n"
 
 
 def errata_table():
@@ -376,3 +381,59 @@ def numeric_check(poses, geometries: dict):
             "Figure 1 leg vs Eq. (8) leg [mm]": float(np.abs(rotating - exact).max()),
         })
     return pd.DataFrame(rows)
+
+
+def latex_terms(expr: sp.Expr, per_line: int) -> list[str]:
+    """The terms of the sum ``expr`` in LaTeX, in sympy's printing order, ``per_line`` to a line.
+
+    Lines after the first start with their sign, so that they read as continuations.
+    """
+    from .validation import ParameterTypeError, check_count
+
+    if not isinstance(expr, sp.Basic):
+        raise ParameterTypeError(f"expr={expr!r} must be a sympy expression")
+    check_count(per_line, "per_line", maximum=1000)
+    pieces = []
+    for k, term in enumerate(sp.Add(expr).as_ordered_terms()):
+        text = sp.latex(term)
+        if k:
+            text = f"- {text[1:].lstrip()}" if text.startswith("-") else f"+ {text}"
+        pieces.append(text)
+    return [" ".join(pieces[i:i + per_line]) for i in range(0, len(pieces), per_line)]
+
+
+def latex_equations(rows, tag: str | int | None = None) -> str:
+    r"""Display LaTeX for equations ``lhs = rhs``, aligned at ``=``, numbered ``tag``.
+
+    Parameters
+    ----------
+    rows : sequence of (str, rhs)
+        Each ``rhs`` is a sympy expression, a LaTeX string, or a list of them: the lines of one
+        long right-hand side (see :func:`latex_terms`).
+    tag : str or int, optional
+        The paper's equation number, typeset at the right.
+
+    Notes
+    -----
+    Lines, and the rows of sympy's matrices, are separated by ``\cr`` rather than ``\\``:
+    Sphinx wraps display math that contains ``\\`` in a ``split`` environment, inside which
+    MathJax refuses ``\tag`` and prints an error instead of the equation.
+    """
+    def tex(x) -> str:
+        return (x if isinstance(x, str) else sp.latex(x)).replace("\\\\", r"\cr ")
+
+    from .validation import ParameterTypeError
+
+    if not isinstance(rows, (list, tuple)) or not rows or not all(
+            isinstance(r, (list, tuple)) and len(r) == 2 and isinstance(r[0], str) for r in rows):
+        raise ParameterTypeError(f"rows={rows!r:.80} must be a non-empty list of (lhs str, rhs) pairs")
+    if tag is not None and (isinstance(tag, bool) or not isinstance(tag, (str, int))):
+        raise ParameterTypeError(f"tag={tag!r} must be a str, an int or None")
+
+    lines = []
+    for lhs, rhs in rows:
+        parts = [tex(p) for p in (rhs if isinstance(rhs, (list, tuple)) else [rhs])]
+        lines.append(f"{lhs} &= {parts[0]}")
+        lines.extend(rf"&\quad {p}" for p in parts[1:])
+    body = r"\begin{aligned}" + r" \cr ".join(lines) + r"\end{aligned}"
+    return body + (rf" \tag{{{tag}}}" if tag is not None else "")

@@ -3,7 +3,8 @@
 The docstrings are numpydoc, written to be read in a terminal too: ``|θ|`` means an absolute
 value, not a substitution, and ``grid``² a squared parameter. Both are escaped here, outside
 literals and roles, instead of in the source. Names re-exported by ``tricept_nb`` (written
-``tricept_nb.inverse_kinematics``) resolve to where they are documented.
+``tricept_nb.inverse_kinematics``) resolve to where they are documented; the metadata-routing
+methods scikit-learn adds to every estimator are left to scikit-learn's documentation.
 """
 
 from __future__ import annotations
@@ -46,8 +47,16 @@ def _resolve_reexport(app, env, node, contnode):
     return found if isinstance(found, nodes.Element) else None
 
 
+def _skip_member(app, what, name, obj, skip, options):
+    # scikit-learn generates set_fit_request & co. on every estimator: its API, not ours.
+    if name.startswith("set_") and name.endswith("_request"):
+        return True
+    return None
+
+
 def setup(app):
     # After numpydoc (priority 500) has turned its sections into reStructuredText.
     app.connect("autodoc-process-docstring", _process_docstring, priority=900)
     app.connect("missing-reference", _resolve_reexport)
+    app.connect("autodoc-skip-member", _skip_member)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
