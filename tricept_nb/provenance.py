@@ -29,6 +29,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+import time
 import warnings
 from contextlib import contextmanager
 from pathlib import Path
@@ -127,6 +128,7 @@ def staged_path(path: Path) -> Path:
     if _kernel() is None:
         return path
     if _RUN["staging"] is None or not Path(_RUN["staging"]).exists():
+        _sweep_staging(path.parent)
         _RUN["staging"] = tempfile.mkdtemp(prefix=".staging-", dir=path.parent)
     return Path(_RUN["staging"]) / path.name
 
@@ -242,6 +244,17 @@ def discard() -> None:
     _RUN["pending"] = {}
     _RUN["failed"] = False
     _drop_staging()
+
+
+def _sweep_staging(folder: Path, max_age_s: float = 86400.0) -> None:
+    # Staging folders of kernels that were killed (no exit handler ran) and are a day old.
+    now = time.time()
+    for old in folder.glob(".staging-*"):
+        try:
+            if now - old.stat().st_mtime > max_age_s:
+                shutil.rmtree(old, ignore_errors=True)
+        except FileNotFoundError:
+            pass
 
 
 def _drop_staging() -> None:
