@@ -15,7 +15,7 @@ export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: install test unit notebooks nbval book book-render figures bench lint lab clean FORCE
+.PHONY: install test unit notebooks nbval book book-render browser-check figures bench lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -63,8 +63,20 @@ book: notebooks
 test: unit notebooks nbval
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
+	@$(MAKE) --no-print-directory browser-check
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
 	@echo "make test: all checks passed"
+	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
+
+# Every page of the built book in headless Chromium, offline, at 1280 px (tests/browser_check.py):
+# MathJax and JavaScript errors, requests off the machine, broken images, cut-off equations and
+# tables, the report's verdicts on screen. Screenshots of every page go to build/screenshots/.
+CHROMIUM ?= $(shell for c in chromium chromium-browser google-chrome; do command -v $$c && break; done)
+browser-check: install
+	@if [ -z "$(CHROMIUM)" ]; then \
+	  echo "make test: browser checks SKIPPED: no Chromium on PATH. Get them with 'apt-get install chromium'" \
+	    "(Debian/Ubuntu) or 'make test CHROMIUM=/path/to/chromium'."; \
+	else CHROMIUM="$(CHROMIUM)" $(BIN)/python -m pytest -q -p no:cacheprovider tests/browser_check.py; fi
 
 bench: install
 	$(BIN)/python benchmarks/run_all.py
