@@ -108,11 +108,12 @@ def test_source_edited_and_reloaded_is_seen(build, live_module):
     assert cached(mod.f, 1) == 101
 
 
-def test_source_changed_after_import_is_not_stored_under_the_new_key(build, live_module):
+def test_source_changed_after_import_is_not_stored_under_the_new_key(build, live_module, caplog):
     mod, write = live_module
     write("def f(x):\n    return x + 100  # edited, not reloaded\n")
-    with pytest.warns(CacheWarning, match="changed on disk since they were imported"):
+    with caplog.at_level("INFO", logger="tricept_nb.cache"):
         assert cached(mod.f, 1) == 2  # the loaded (old) code runs
+    assert "changed on disk since they were imported" in caplog.text
     assert not list((build / "cache").glob("*.pkl"))
     importlib.reload(mod)  # what a later process sees
     assert cached(mod.f, 1) == 101
@@ -189,3 +190,12 @@ def test_prune_removes_least_recently_used(build):
     assert prune(max_bytes=2 * size) == 3
     left = sorted(p.name for p in (build / "cache").glob("*.pkl"))
     assert left == sorted(p.name for p in entries[2:])
+
+
+def test_source_changed_while_running_is_not_stored(build, live_module):
+    mod, write = live_module
+    write("import pathlib\n\ndef f(x):\n    p = pathlib.Path(__file__)\n"
+          "    p.write_text(p.read_text() + '# edited while running\\n')\n    return x\n")
+    importlib.reload(mod)
+    assert cached(mod.f, 1) == 1
+    assert not list((build / "cache").glob("*.pkl"))

@@ -10,8 +10,9 @@ What the cache guarantees:
 - **Never stale.** The source is re-read at every call (its ``mtime`` and size first, the hash
   only when they change), so an edit followed by a reload gives a new key. When the code a
   process has loaded no longer matches the source on disk (a module edited after import and
-  not reloaded), the result is computed but not stored, with a warning: storing it would file
-  the old code's result under the new code's key. Only functions defined at the top level of an
+  not reloaded), or when the source changes while the function runs, the result is computed but
+  not stored (logged at INFO on ``tricept_nb.cache``): storing it would file the old code's
+  result under the new code's key. Only functions defined at the top level of an
   importable module can be cached: lambdas, nested functions and functions of ``__main__``
   (a script, a notebook) are refused, since their name does not identify their code.
 - **Never broken.** An entry is written to a temporary file of its own and renamed into place,
@@ -31,6 +32,7 @@ import hashlib
 import importlib.machinery
 import importlib.metadata
 import inspect
+import logging
 import os
 import pickle
 import platform
@@ -52,6 +54,7 @@ __all__ = ["cached", "code_fingerprint", "cache_key", "library_versions", "prune
 LIBRARIES = ("numpy", "scipy", "scikit-learn", "sympy", "pandas")
 
 _PACKAGE_DIR = Path(__file__).resolve().parent
+_log = logging.getLogger(__name__)
 _MAGIC = b"TRICEPT-CACHE-1\n"
 _DEFAULT_MAX_BYTES = 2 * 1024**3
 _STALE_TMP_S = 3600.0
@@ -62,7 +65,7 @@ _SOURCES: dict[Path, tuple[tuple[int, int], str, types.CodeType | None]] = {}
 
 
 class CacheWarning(UserWarning):
-    """A cache entry was discarded, or a result could not be stored safely."""
+    """A cache entry could not be read and was discarded (it is recomputed)."""
 
 
 def _source(path: Path) -> tuple[str, types.CodeType | None]:
@@ -336,15 +339,14 @@ def cached(func, /, *args, **kwargs):
         state = _code_state(func)
         stale = _out_of_date(_watched_modules(func))
         value = func(*args, **kwargs)
+        # Not storing is always safe; it is logged, not warned, so that editing the package
+        # while a notebook runs does not add output to the notebook.
         if stale:
-            warnings.warn(
-                f"not caching {func.__qualname__}: module(s) {stale} changed on disk since they "
-                "were imported; restart the kernel (or reload them) to cache again",
-                CacheWarning, stacklevel=2)
+            _log.info("not caching %s: module(s) %s changed on disk since they were imported; restart "
+                      "the kernel (or reload them) to cache again", func.__qualname__, stale)
             return value
         if _code_state(func) != state or _out_of_date(_watched_modules(func)):
-            warnings.warn(f"not caching {func.__qualname__}: the source changed while it ran",
-                          CacheWarning, stacklevel=2)
+            _log.info("not caching %s: the source changed while it ran", func.__qualname__)
             return value
         _store(path, value)
     prune()
