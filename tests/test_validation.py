@@ -116,3 +116,13 @@ def test_the_printed_variance_of_a_single_row_is_refused_not_nan():
 def test_check_array_names_the_first_bad_entry():
     with pytest.raises(ValueError, match=r"poses\[1, 2\] \(c\) = nan is not finite"):
         check_array([[0, 0, 1], [0, 0, np.nan]], "poses", ncols=3, columns=("theta", "psi", "c"))
+
+
+def test_statistics_tables_read_dataframes_by_column_name():
+    df = data.make_dataset(G, 100)
+    values = df[list(data.INPUT_COLUMNS + data.TARGET_COLUMNS)].to_numpy()
+    expected = trajectory.statistics_table(values)
+    shuffled = df[["q3_mm", "split", "theta_rad", "c_mm", "psi_rad", "q1_mm", "q2_mm"]]
+    pd.testing.assert_frame_equal(trajectory.statistics_table(shuffled), expected)
+    with pytest.raises(ValueError, match="data is a DataFrame with columns"):
+        trajectory.statistics_table(pd.DataFrame(values))

@@ -70,6 +70,10 @@ DURATIONS = np.array(
 )
 
 
+#: The columns of :func:`tricept_nb.data.make_dataset` that hold Table 1's rows, in order.
+_DATASET_COLUMNS = ("theta_rad", "psi_rad", "c_mm", "q1_mm", "q2_mm", "q3_mm")
+
+
 def minimum_jerk(tau):
     """Minimum-jerk blend ``s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`` on [0, 1]: s(0)=0, s(1)=1, and zero
     velocity and acceleration at both ends."""
@@ -244,10 +248,12 @@ def statistics_table(data: np.ndarray, names=TABLE_ROWS) -> pd.DataFrame:
 
 
 def _check_table_data(data, names) -> tuple[np.ndarray, list[str]]:
-    data = check_array(data, "data", min_rows=2)
     if isinstance(names, str) or not all(isinstance(n, str) for n in names):
         raise ParameterTypeError(f"names={names!r} must be a sequence of str")
     names = list(names)
+    # A DataFrame is read by column name: ``names``, or the data set's columns for Table 1's rows.
+    aliases = [_DATASET_COLUMNS] if tuple(names) == tuple(TABLE_ROWS) else []
+    data = check_array(data, "data", min_rows=2, columns=names, aliases=aliases)
     if len(names) != data.shape[1]:
         raise ValueError(f"names has {len(names)} entries but data has {data.shape[1]} columns")
     return data, names
