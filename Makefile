@@ -15,7 +15,7 @@ export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: install test unit notebooks nbval book book-render browser-check figures bench lint lab clean FORCE
+.PHONY: install test unit notebooks nbval book book-render browser-check figures bench readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -61,6 +61,7 @@ book: notebooks
 	@echo "The book is at $(CURDIR)/book/_build/html/index.html"
 
 test: unit notebooks nbval
+	$(BIN)/python -m tricept_nb.readme --check
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
 	@$(MAKE) --no-print-directory browser-check
@@ -80,6 +81,10 @@ browser-check: install
 
 bench: install
 	$(BIN)/python benchmarks/run_all.py
+
+# Rewrite the README's headline results from the report (the chapters' cached results).
+readme: install
+	$(BIN)/python -m tricept_nb.readme
 
 # JupyterLab on notebooks/ with the project's kernel, offline: lab/ holds its configuration (no
 # update check, no news, read-only extension manager). LAB_DIR and LAB_ARGS serve tests/lab_check.py.

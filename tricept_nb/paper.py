@@ -95,6 +95,7 @@ RBF = {
     "mse_normalized": 8.87e-10,
     "mse_real": 8.8e-5,
     "neurons_at_mse_real": 14,
+    "neurons_added_without_change": 6,
     "breakpoint_neuron_normalized": 15,
 }
 
