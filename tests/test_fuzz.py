@@ -184,6 +184,7 @@ def build_cases() -> list[Case]:
     X = np.random.default_rng(1).uniform(0, 1, (30, 3))
     Y = X**2
     SCALED = _scaled_models(X, Y)
+    NJOBS = [0, True, 2.5, "2", NAN, 1j, 10**12]
     import matplotlib.pyplot as plt
     import pandas as pd
 
@@ -523,6 +524,12 @@ def build_cases() -> list[Case]:
               {"table": None}, {"table": "df"}),
         _case("figures.fig_rbf_variants", lambda curves, paper: _m("figures").fig_rbf_variants(curves, paper),
               {"curves": None, "paper": {}}, {"curves": "df"}),
+        _case("figures.fig2_mlp_diagram", lambda model, inputs: _m("figures").fig2_mlp_diagram(model, inputs),
+              {"model": SCALED[0].model, "inputs": ("a", "b", "c")}, {"model": "callable"},
+              exact={"model": [SCALED[1].model], "inputs": [("a",), None, (1, 2, 3)]}),
+        _case("figures.fig3_rbf_diagram", lambda model, inputs: _m("figures").fig3_rbf_diagram(model, inputs),
+              {"model": SCALED[1].model, "inputs": ("a", "b", "c")}, {"model": "callable"},
+              exact={"model": [SCALED[0].model], "inputs": [("a",), None, (1, 2, 3)]}),
         _case("figures.mechanism_points", lambda pose, geometry, passive_leg: _m("figures").mechanism_points(
                   pose, geometry, passive_leg=passive_leg),
               {"pose": P[0], "geometry": G, "passive_leg": "fixed"},
@@ -548,6 +555,62 @@ def build_cases() -> list[Case]:
               {"results": None}, {"results": "dict"}, allow_none=("results",)),
         _case("report.timing_table", lambda results: _m("report").timing_table(results),
               {"results": None}, {"results": "dict"}, allow_none=("results",)),
+        _case("verdicts.check_verdict", lambda verdict: _m("verdicts").check_verdict(verdict),
+              {"verdict": "reproduced"}, {"verdict": "choice"}),  # the message names what the word is
+        _case("verdicts.claim_verdict", lambda holds: _m("verdicts").claim_verdict(holds), {"holds": True},
+              {"holds": "bool"}),
+        _case("sweeps.check_n_jobs", lambda n_jobs: _m("sweeps").check_n_jobs(n_jobs), {"n_jobs": 1},
+              {}, exact={"n_jobs": NJOBS}),
+        _case("sweeps.run_sweep", lambda func, tasks, n_jobs, backend: _m("sweeps").run_sweep(
+                  func, tasks, n_jobs=n_jobs, backend=backend),
+              {"func": dict, "tasks": [{}], "n_jobs": 1, "backend": None},
+              {"func": "callable", "backend": "choice"},
+              exact={"tasks": [None, 3, "x", [1]], "n_jobs": NJOBS}, allow_none=("n_jobs", "backend")),
+        _case("sweeps.seed_runs", lambda df, network, seeds, n_jobs: _m("sweeps").seed_runs(
+                  df, network, seeds, n_jobs=n_jobs, epochs=2, hidden=2),
+              {"df": df, "network": "MLP", "seeds": [0], "n_jobs": 1},
+              {"df": "df", "network": "choice", "seeds": "seeds"}, exact={"n_jobs": NJOBS}),
+        _case("sweeps.geometry_task", lambda geometry, network, normalized, seed, box: _m("sweeps").geometry_task(
+                  geometry, network, normalized, seed, box),
+              {"geometry": G, "network": "MLP", "normalized": True, "seed": 0, "box": None},
+              {"geometry": "geometry", "network": "choice", "normalized": "bool", "seed": "seed", "box": "poses"},
+              allow_none=("box",)),
+        _case("sweeps.geometry_sweep", lambda n_points, seeds, n_box, n_jobs: _m("sweeps").geometry_sweep(
+                  n_points, seeds, n_box, n_jobs=n_jobs),
+              {"n_points": 2, "seeds": (0,), "n_box": 10, "n_jobs": 1},
+              {"n_points": "count", "seeds": "seeds", "n_box": "count"}, exact={"n_jobs": NJOBS}),
+        _case("book.as_printed", lambda value: _m("book").as_printed(value), {"value": 1.5}, {},
+              exact={"value": [None, [1], object(), 1j]}),
+        _case("book.column_format", lambda values: _m("book").column_format(values), {"values": [1.0, 2.0]},
+              {}, exact={"values": [["1", "2"], [True, False], [1j, 2.0], None, "x", np.zeros((2, 2))]}),
+        _case("book.fixed", lambda decimals, sign: _m("book").fixed(decimals, sign=sign), {"decimals": 2, "sign": False},
+              {"decimals": "count0", "sign": "bool"}),
+        _case("book.markdown_table", lambda table, formats: _m("book").markdown_table(table, formats),
+              {"table": SWEEP, "formats": None}, {"formats": "results"},
+              exact={"table": [None, "x", np.zeros(3)], "formats": [{"nope": ".3f"}, {"a [mm]": 3}]},
+              allow_none=("formats",)),
+        _case("book.statistics_beside_printed", lambda ours, printed: _m("book").statistics_beside_printed(ours, printed),
+              {"ours": _m("trajectory").statistics_table(np.hstack([P, Q])), "printed": _m("paper").TABLE1},
+              {"ours": "df", "printed": "dict"}),
+        _case("book.download_links", lambda paths, labels: _m("book").download_links(paths, labels),
+              {"paths": [Path("/tmp/tricept_fuzz/x.png")], "labels": None}, {"paths": "path"},
+              exact={"labels": [["a", "b"], 3, "x"]}, allow_none=("labels",)),
+        _case("book.show_figure", lambda fig, path: _m("book").show_figure(fig, path),
+              {"fig": FIGURE, "path": Path("/tmp/tricept_fuzz/x.png")}, {"fig": "callable", "path": "path"}),
+        _case("readme.headline_markdown", lambda results: _m("readme").headline_markdown(results),
+              {"results": None}, {"results": "dict"}, allow_none=("results",)),
+        _case("readme.replace_block", lambda text, block: _m("readme").replace_block(text, block),
+              {"text": f"{_m('readme').BEGIN}\nold\n{_m('readme').END}\n", "block": "new"},
+              {"text": "str", "block": "str"}, exact={"text": ["no markers"]}),
+        _case("readme.main", lambda argv: _m("readme").main(argv), {"argv": []}, {},
+              exact={"argv": ["x", 3, ["--nope"]]}, skip="a command line; argparse reports its own errors"),
+        _case("report.badge", lambda verdict: _m("report").badge(verdict), {"verdict": "reproduced"},
+              {"verdict": "choice"}),
+        _case("report.section_of", lambda item: _m("report").section_of(item), {"item": "Eq. (1)"}, {"item": "str"}),
+        _case("report.verdict_counts", lambda table: _m("report").verdict_counts(table), {"table": None},
+              {"table": "df"}),
+        _case("report.summary_markdown", lambda table: _m("report").summary_markdown(table), {"table": None},
+              {"table": "df"}),
         _case("report.to_markdown", lambda table: _m("report").to_markdown(table), {"table": SWEEP},
               {}, exact={"table": [None, "x", np.zeros(3), [[1, 2]]]}),
     ]
@@ -570,7 +633,7 @@ NO_INPUT = {
     "cache": {"code_fingerprint", "library_versions", "CacheWarning", "LIBRARIES"},
     "provenance": {"current_context", "read_manifest", "commit", "finish", "discard"},
     "experiments": {"Split", "RunResult", "SECTION_4_4_CLAIMS", "RBF_VARIANTS"},
-    "report": {"chapter_results", "figure_manifest_markdown"},
+    "report": {"chapter_results", "figure_manifest_markdown", "BADGES"},
     "paper": {"CITATION", "DOI", "N_SAMPLES", "THETA_RANGE", "PSI_RANGE", "C_RANGE", "WORKSPACE", "TABLE1",
               "TABLE2", "TABLE_COLUMNS", "TABLE_ROWS", "GOAL_ERROR", "MLP", "RBF", "ERROR_FRACTIONS"},
     "paths": {"build_dir", "figures_dir", "data_dir"},
@@ -578,12 +641,17 @@ NO_INPUT = {
     "mlp": {"JACOBIAN_SCALINGS", "MU_FLOOR"},
     "validation": {"MAX_SAMPLES", "ParameterTypeError", "LM_PARAMS", "NEWRB_PARAMS"},
     "speed": set(),
+    "verdicts": {"REPRODUCED", "DIFFERS", "WRONG", "NOT_TESTABLE", "VERDICTS"},
+    "sweeps": {"BACKENDS"},
+    "book": {"MISSING", "SYMBOLS"},
+    "readme": {"BEGIN", "END"},
     "notebook": {"ParameterError", "DEFAULT_TIMEOUT_S"},
 }
 
 MODULES = ("geometry", "kinematics", "trajectory", "data", "reconstruction", "forward", "sensitivity",
            "baselines", "speed", "bench", "symbolic", "widgets", "notebook", "cache", "provenance",
-           "experiments", "figures", "report", "paper", "paths", "rbf", "mlp", "validation")
+           "experiments", "figures", "report", "paper", "paths", "rbf", "mlp", "validation", "verdicts",
+           "sweeps", "book", "readme")
 
 
 def classify(case: Case, param: str, value) -> tuple[str, str]:

@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .validation import ParameterTypeError, check_bool, check_int, check_numbers, check_real
+
 __all__ = ["as_printed", "column_format", "fixed", "markdown_table", "statistics_beside_printed", "download_links",
            "show_figure", "MISSING", "SYMBOLS"]
 
@@ -39,7 +41,7 @@ def as_printed(value) -> str:
     """
     if isinstance(value, str):
         return value
-    x = float(value)
+    x = check_real(value, "value")
     if x == 0:
         return "0"
     if abs(x) < 1e-3:
@@ -50,7 +52,9 @@ def as_printed(value) -> str:
 def column_format(values) -> Callable[[float], str]:
     """One format for a numeric column: fixed decimals (four significant digits of its smallest
     non-zero magnitude) when its values span less than four decades, else ``1.23e-05``."""
-    x = np.asarray(values, dtype=float)
+    x = check_numbers(values, "values", finite=False)
+    if x.ndim != 1:
+        raise ValueError(f"values must be one column, of shape (n,), got shape {x.shape}")
     x = np.abs(x[np.isfinite(x)])
     if x.size and np.all(x == np.round(x)) and x.max() < 1e9:
         return lambda v: f"{v:.0f}"
@@ -66,6 +70,8 @@ def column_format(values) -> Callable[[float], str]:
 
 def fixed(decimals: int, *, sign: bool = False) -> Callable[[float], str]:
     """A fixed-decimals format that never prints ``-0.000`` (``sign``: always a leading sign)."""
+    decimals = check_int(decimals, "decimals", minimum=0, maximum=20)
+    sign = check_bool(sign, "sign")
     spec = f"{'+' if sign else ''}.{decimals}f"
     return lambda v: format(round(float(v), decimals) + 0.0, spec)
 
@@ -96,7 +102,16 @@ def markdown_table(table: pd.DataFrame, formats: dict | None = None) -> str:
     str
         The table, one line per row, numeric columns right-aligned.
     """
+    if not isinstance(table, pd.DataFrame):
+        raise ParameterTypeError(f"table={type(table).__name__} must be a pandas DataFrame")
+    if formats is not None and not isinstance(formats, dict):
+        raise ParameterTypeError(f"formats={formats!r:.60} must be a dict of column name: format")
     formats = dict(formats or {})
+    unknown = [k for k in formats if k not in map(str, table.columns)]
+    bad = [k for k, f in formats.items() if not (isinstance(f, str) or callable(f))]
+    if unknown or bad:
+        raise ValueError(f"formats: {'no such column ' + repr(unknown) if unknown else ''}"
+                         f"{'; ' if unknown and bad else ''}{'not a format spec or callable: ' + repr(bad) if bad else ''}")
     cols = [str(c) for c in table.columns]
     numeric = []
     for name, col in zip(cols, table.columns, strict=True):
@@ -132,6 +147,9 @@ def statistics_beside_printed(ours: pd.DataFrame, printed: dict, units: dict | N
         Columns quantity (named once per group), statistic, printed (a string, as printed),
         ours and ours − printed (missing where the printed cell is not a number).
     """
+    from .trajectory import compare_tables
+
+    compare_tables(ours, printed)  # the same checks: a statistics table, and every printed cell
     rows = []
     for name in ours.index:
         unit = (units or {}).get(name)
@@ -158,6 +176,12 @@ def download_links(paths, labels=None) -> str:
     labels : sequence of str, optional
         Link texts; the file names by default.
     """
+    if isinstance(paths, (str, Path)) or not isinstance(paths, (list, tuple)) or not paths or not all(
+            isinstance(p, (str, Path)) for p in paths):
+        raise ParameterTypeError(f"paths={paths!r:.60} must be a non-empty list of paths")
+    if labels is not None and (isinstance(labels, str) or not isinstance(labels, (list, tuple))
+                               or not all(isinstance(t, str) for t in labels)):
+        raise ParameterTypeError(f"labels={labels!r:.60} must be a list of str, one per path")
     paths = [Path(p) for p in paths]
     labels = list(labels) if labels is not None else [p.name for p in paths]
     if len(labels) != len(paths):
@@ -174,7 +198,12 @@ def show_figure(fig, path) -> None:
     """
     import matplotlib.pyplot as plt
     from IPython.display import Markdown, display
+    from matplotlib.figure import Figure
 
+    if not isinstance(fig, Figure):
+        raise ParameterTypeError(f"fig={fig!r:.60} must be a matplotlib Figure")
+    if not isinstance(path, (str, Path)):
+        raise ParameterTypeError(f"path={path!r} must be a str or Path")
     display(fig)
     plt.close(fig)
     display(Markdown(download_links([path])))

@@ -81,8 +81,11 @@ def headline_markdown(results: dict | None = None) -> str:
 
 def replace_block(text: str, block: str) -> str:
     """``text`` with the lines between :data:`BEGIN` and :data:`END` replaced by ``block``."""
+    for name, value in (("text", text), ("block", block)):
+        if not isinstance(value, str):
+            raise TypeError(f"{name}={value!r:.60} must be a str")
     if BEGIN not in text or END not in text:
-        raise ValueError(f"README has no generated block: add the lines {BEGIN!r} and {END!r}")
+        raise ValueError(f"text (the README) has no generated block: add the lines {BEGIN!r} and {END!r}")
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
     return f"{head}{BEGIN}\n{block}{END}{tail}"

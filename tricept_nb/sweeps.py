@@ -30,12 +30,11 @@ from threadpoolctl import threadpool_limits
 from .data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
 from .experiments import RunResult, make_split, run_mlp, run_rbf, run_seeds
 from .geometry import TriceptGeometry
-from .kinematics import inverse_kinematics
+from .kinematics import check_poses, inverse_kinematics
 from .sensitivity import angle_dependence, interpolated_geometries
 from .speed import ScaledModel, random_workspace_poses
 from .validation import (
     ParameterTypeError,
-    check_array,
     check_bool,
     check_choice,
     check_count,
@@ -197,13 +196,14 @@ def geometry_task(geometry: TriceptGeometry, network: str, normalized: bool, see
     network = check_choice(network, "network", ("MLP", "RBF"))
     normalized = check_bool(normalized, "normalized")
     seed = check_seed(seed)
+    if box is not None:
+        if not normalized:
+            raise ValueError("box is measured on normalized-data networks only: normalized=False")
+        box = check_poses(box, "box")
     df = make_dataset(geometry)
     result = (run_mlp if network == "MLP" else run_rbf)(df, normalized=normalized, seed=seed)
     out = {"test_mse": result.test_mse, "box_max_mm": None}
     if box is not None:
-        if not normalized:
-            raise ValueError("box is measured on normalized-data networks only: normalized=False")
-        box = check_array(box, "box", ncols=3)
         split = make_split(df, normalized=True, seed=seed)
         pred = ScaledModel(result.model, split.x_scaler, split.y_scaler).predict(box)
         out["box_max_mm"] = float(np.max(np.abs(pred - inverse_kinematics(box, geometry))))

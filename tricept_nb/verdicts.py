@@ -29,7 +29,7 @@ VERDICTS = {
 
 def check_verdict(word: str) -> str:
     """``word`` if it is one of :data:`VERDICTS`, else a ValueError naming the allowed words."""
-    if word not in VERDICTS:
+    if not isinstance(word, str) or word not in VERDICTS:
         raise ValueError(f"verdict={word!r} must be one of {tuple(VERDICTS)}")
     return word
 
