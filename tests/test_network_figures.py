@@ -60,13 +60,12 @@ def test_fig_rbf_variants_draws_every_variant_and_the_paper_points():
 
 
 def test_fig2_draws_each_weight_with_its_magnitude_and_sign():
-    from types import SimpleNamespace
-
     from tricept_nb.figures import fig2_mlp_diagram
+    from tricept_nb.mlp import LMRegressor
 
-    w1 = np.array([[1.0, -2.0], [0.5, 0.0]])
-    w2 = np.array([[-4.0, 2.0]])
-    model = SimpleNamespace(coefs_=[w1, w2], intercepts_=[np.zeros(2), np.zeros(1)])
+    x = np.random.default_rng(0).uniform(-1, 1, (20, 2))
+    model = LMRegressor(hidden_layer_size=2, max_epochs=0, random_state=0).fit(x, x[:, 0])
+    model.coefs_ = [np.array([[1.0, -2.0], [0.5, 0.0]]), np.array([[-4.0, 2.0]])]
     ax = fig2_mlp_diagram(model, inputs=("a", "b"), outputs=("y",)).axes[0]
     links = [line for line in ax.get_lines() if len(line.get_xdata()) == 2]
     widths = sorted(round(line.get_linewidth(), 6) for line in links)
@@ -77,12 +76,12 @@ def test_fig2_draws_each_weight_with_its_magnitude_and_sign():
 
 
 def test_fig3_marks_repeated_centres_hollow():
-    from types import SimpleNamespace
-
     from tricept_nb.figures import fig3_rbf_diagram
+    from tricept_nb.rbf import NewRBRegressor
 
-    model = SimpleNamespace(n_iter_=3, centres_=np.array([[0.0, 1.0], [0.0, 1.0], [2.0, 2.0]]),
-                            coef_=np.array([[1.0], [0.0], [-1.0]]), spread=2.0)
+    x = np.array([[0.0, 1.0], [0.0, 1.0], [2.0, 2.0], [1.0, 0.0]])
+    model = NewRBRegressor(max_neurons=3).fit(x, x[:, 0] + x[:, 1] ** 2)
+    model.centres_, model.coef_, model.n_iter_ = x[:3], np.array([[1.0], [0.0], [-1.0]]), 3
     ax = fig3_rbf_diagram(model, inputs=("a", "b"), outputs=("y",)).axes[0]
     assert "1 of 3 centres repeat" in ax.get_title()
     faces = [tuple(c.get_facecolor()[0][:3]) for c in ax.collections if len(c.get_offsets()) == 1]

@@ -20,8 +20,21 @@ COLUMN_WIDTH = 7.0
 DPI = 150
 
 __all__ = ["mechanism_points", "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels",
-           "fig4_input_distribution", "fig5_6_performance", "fig7_error_histograms", "fig_geometry_sweep",
-           "save_figure"]
+           "fig2_mlp_diagram", "fig3_rbf_diagram", "fig4_input_distribution", "fig5_6_performance",
+           "fig_rbf_variants", "fig7_error_histograms", "fig_geometry_sweep", "save_figure"]
+
+
+def _check_model(model, kind: str, fitted: str, inputs, outputs) -> None:
+    # A fitted network (by its learned attributes), and one label per input and output.
+    if not hasattr(model, fitted):
+        raise TypeError(f"model={model!r:.60} must be a fitted {kind} (it has no {fitted})")
+    if kind == "LMRegressor":
+        n_in, n_out = np.shape(model.coefs_[0])[1], np.shape(model.coefs_[1])[0]
+    else:
+        n_in, n_out = np.shape(model.centres_)[1], np.shape(model.coef_)[1]
+    for name, labels, n in (("inputs", inputs, n_in), ("outputs", outputs, n_out)):
+        if not isinstance(labels, (list, tuple)) or len(labels) != n or not all(isinstance(t, str) for t in labels):
+            raise TypeError(f"{name}={labels!r} must be {n} str labels")
 
 
 def _one_pose(pose) -> np.ndarray:
@@ -219,36 +232,80 @@ def fig4_input_distribution(poses) -> Figure:
     return fig
 
 
-def fig5_6_performance(model, title: str, paper_mse: float | None = None, ax=None) -> Figure:
+def fig5_6_performance(curves: dict, title: str, paper_mse: float | None = None, ax=None) -> Figure:
     """One panel of the paper's Figures 5 and 6: MSE against epoch (MLP) or neuron (RBF).
 
-    Draws ``loss_curve_`` (and ``validation_curve_`` when the model has one) on a log scale,
-    with the paper's final MSE as a dashed line.
+    ``curves`` as :func:`tricept_nb.experiments.performance_curves` returns them: the median
+    over seeds of the training and the test MSE as lines, their range over seeds as bands, the
+    first seed's validation MSE and kept epoch (MLP), and the paper's final MSE dashed.
     """
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6, 4))
-    else:
-        fig = ax.figure
-    if not hasattr(model, "loss_curve_"):
-        raise TypeError(f"model={model!r:.60} must be a fitted LMRegressor or NewRBRegressor")
+    need = ("step", "train", "test", "validation", "kept", "seeds", "unit", "kind")
+    if not isinstance(curves, dict) or any(k not in curves for k in need):
+        raise TypeError(f"curves must be the dict performance_curves returns (keys {need})")
     if not isinstance(title, str):
         raise TypeError(f"title={title!r} must be a str")
     if paper_mse is not None:
         check_real(paper_mse, "paper_mse", minimum=0.0, exclusive_minimum=True)
-    is_mlp = hasattr(model, "validation_curve_")
-    x0 = 0 if is_mlp else 1
-    steps = np.arange(x0, x0 + len(model.loss_curve_))
-    ax.semilogy(steps, model.loss_curve_, color="tab:blue", label="train")
-    if is_mlp and len(model.validation_curve_):
-        ax.semilogy(steps, model.validation_curve_, color="tab:green", label="validation")
-        ax.axvline(model.best_epoch_, color="0.5", lw=0.8, ls=":", label=f"kept: epoch {model.best_epoch_}")
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 0.6), dpi=DPI)
+    else:
+        fig = ax.figure
+    steps, n = curves["step"], len(curves["seeds"])
+    for key, color in (("train", "tab:blue"), ("test", "tab:orange")):
+        values = curves[key]
+        with np.errstate(all="ignore"):
+            lo, mid, hi = np.nanmin(values, 0), np.nanmedian(values, 0), np.nanmax(values, 0)
+        ax.semilogy(steps, mid, color=color, label=f"{key} (median of {n} seeds)" if n > 1 else key)
+        if n > 1:
+            ax.fill_between(steps, lo, hi, color=color, alpha=0.2, lw=0, label=f"{key}: range over seeds")
+    if len(curves["validation"]):
+        ax.semilogy(steps[: len(curves["validation"])], curves["validation"], color="tab:green", lw=0.8,
+                    label=f"validation (seed {curves['seeds'][0]})")
+        ax.axvline(curves["kept"], color="0.5", lw=0.8, ls=":", label=f"kept: epoch {curves['kept']}")
     if paper_mse is not None:
         ax.axhline(paper_mse, color="tab:red", ls="--", label=f"paper: {paper_mse:g}")
-    ax.set_xlabel("epoch" if is_mlp else "neurons")
-    ax.set_ylabel("MSE")
+    ax.set_xlabel(curves["kind"])
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+    ax.set_ylabel(f"MSE [{curves['unit']}]")
     ax.set_title(title)
     ax.legend(fontsize="small")
     ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def fig_rbf_variants(curves, paper: dict, neurons_marked=()) -> Figure:
+    """Training MSE against neurons for each newrb variant (median line, range over seeds as a
+    band), normalized and real data side by side, with the paper's printed points.
+
+    ``curves`` as :func:`tricept_nb.experiments.rbf_curves`; ``paper`` maps the data kind to
+    ``(neurons, mse)`` points.
+    """
+    check_dataframe(curves, "curves", ("variant", "data", "seed", "neurons", "train MSE"))
+    if not isinstance(paper, dict) or not all(k in paper for k in ("normalized", "real")):
+        raise TypeError(f"paper={paper!r:.60} must map 'normalized' and 'real' to (neurons, mse) points")
+    fig, axes = plt.subplots(2, 1, figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 1.05), dpi=DPI)
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for ax, data in zip(axes, ("normalized", "real"), strict=True):
+        sub = curves[curves.data == data]
+        # Variants that agree draw on top of each other: widths and dashes keep each visible.
+        styles = [("-", 3.0), ("--", 2.2), ("-", 1.6), (":", 2.2), ("-.", 1.2)]
+        for k, (variant, grp) in enumerate(sub.groupby("variant", sort=False)):
+            color, (ls, lw) = colors[k % len(colors)], styles[k % len(styles)]
+            table = grp.pivot(index="neurons", columns="seed", values="train MSE")
+            ax.semilogy(table.index, table.median(axis=1), color=color, ls=ls, lw=lw, label=variant)
+            ax.fill_between(table.index, table.min(axis=1), table.max(axis=1), color=color, alpha=0.15, lw=0)
+        for k, (n, mse) in enumerate(paper[data]):
+            ax.plot([n], [mse], marker="*", ms=12, color="tab:red", ls="none", label="paper" if k == 0 else None)
+        for n in neurons_marked:
+            ax.axvline(n, color="0.6", lw=0.8, ls=":")
+        ax.set_title(f"{data} data")
+        ax.set_xlabel("neurons")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_ylabel("training MSE [mm²]" if data == "real" else "training MSE [normalized²]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize="small")
+    fig.tight_layout()
     return fig
 
 
@@ -257,23 +314,34 @@ def fig7_error_histograms(panels) -> Figure:
 
     Parameters
     ----------
-    panels : sequence of (title, errors)
-        ``errors`` of any shape; all outputs are pooled.
+    panels : sequence of (title, errors) or (title, errors, thresholds)
+        ``errors`` of any shape; all outputs are pooled. ``thresholds``: the error levels of
+        Section 4.4 for that run, drawn at ± each level with the share of errors inside.
     """
     if not isinstance(panels, (list, tuple)) or not panels or not all(
-            isinstance(p, (list, tuple)) and len(p) == 2 for p in panels):
-        raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, errors)")
+            isinstance(p, (list, tuple)) and len(p) in (2, 3) for p in panels):
+        raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, errors[, thresholds])")
     for p in panels:
         check_numbers(p[1], "panels: errors")
-    fig, axes = plt.subplots(2, (len(panels) + 1) // 2, figsize=(12, 8), squeeze=False)
-    for ax, (title, errors) in zip(axes.ravel(), panels, strict=False):
+    fig, axes = plt.subplots(2, (len(panels) + 1) // 2, figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 0.8), dpi=DPI,
+                             squeeze=False)
+    styles = ("--", "-.", ":")
+    for ax, panel in zip(axes.ravel(), panels, strict=False):
+        title, errors, *rest = panel
         e = np.asarray(errors).ravel()
         ax.hist(e, bins=40, color="tab:blue")
         ax.axvline(0.0, color="tab:orange", lw=1)
+        for style, level in zip(styles, rest[0] if rest else (), strict=False):
+            share = float(np.mean(np.abs(e) < level))
+            for sign in (-1, 1):
+                ax.axvline(sign * level, color="tab:red", lw=1, ls=style,
+                           label=f"±{level:g}: {share:.0%} inside" if sign > 0 else None)
         ax.set_title(title)
         ax.set_xlabel("error (target − output)")
         ax.set_ylabel("instances")
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 2))
+        if rest:
+            ax.legend(fontsize="small")
     fig.tight_layout()
     return fig
 
@@ -303,6 +371,101 @@ def fig_geometry_sweep(table, paper: dict) -> Figure:
         ax.set_title(f"{kind} data")
         ax.legend(fontsize="small")
         ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def _draw_layer_links(ax, xa, ya, xb, yb, weights, max_width=4.0):
+    # One line per weight: width ∝ |w| (of the layer's largest), blue positive, red negative.
+    w = np.asarray(weights, dtype=float)
+    scale = np.max(np.abs(w)) or 1.0
+    for j, y1 in enumerate(yb):
+        for i, y0 in enumerate(ya):
+            if w[j, i] == 0:  # no connection (a repeated centre's weight is exactly 0)
+                continue
+            ax.plot([xa, xb], [y0, y1], color="tab:blue" if w[j, i] >= 0 else "tab:red",
+                    lw=0.3 + max_width * abs(w[j, i]) / scale, alpha=0.8, zorder=1, solid_capstyle="round")
+
+
+def _draw_nodes(ax, x, ys, labels, color, hollow=(), size=420):
+    for k, (y, label) in enumerate(zip(ys, labels, strict=True)):
+        ax.scatter([x], [y], s=size, color="white" if k in hollow else color, edgecolor=color, lw=1.5, zorder=3)
+        ax.text(x, y, label, ha="center", va="center", fontsize=7, zorder=4,
+                color=color if k in hollow else "white")
+
+
+def _spread(n: int) -> np.ndarray:
+    return np.linspace(0.5, -0.5, n) * (n - 1) / max(n - 1, 1) if n > 1 else np.zeros(1)
+
+
+def fig2_mlp_diagram(model, inputs=("θ", "ψ", "c"), outputs=("q1", "q2", "q3")) -> Figure:
+    """The paper's Figure 2 drawn from a trained :class:`~tricept_nb.mlp.LMRegressor`.
+
+    Inputs, tansig hidden neurons and linear outputs; each connection's width is the weight's
+    magnitude (relative to the largest of its layer), its colour the sign (blue +, red −). The
+    weights act on the mapminmax-normalized inputs and outputs, as inside the network.
+    """
+    _check_model(model, "LMRegressor", "coefs_", inputs, outputs)
+    (w1, w2), (b1, b2) = model.coefs_, model.intercepts_
+    h = w1.shape[0]
+    fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 0.55), dpi=DPI)
+    y_in, y_hid, y_out = _spread(len(inputs)) * 0.6, _spread(h), _spread(len(outputs)) * 0.6
+    _draw_layer_links(ax, 0.0, y_in, 1.0, y_hid, w1)
+    _draw_layer_links(ax, 1.0, y_hid, 2.0, y_out, w2)
+    _draw_nodes(ax, 0.0, y_in, inputs, "0.35")
+    _draw_nodes(ax, 1.0, y_hid, [f"{b:+.1f}" for b in b1], "tab:purple")
+    _draw_nodes(ax, 2.0, y_out, [f"{b:+.1f}" for b in b2], "tab:green")
+    for x, y, label in zip((2.18,) * len(outputs), y_out, outputs, strict=True):
+        ax.text(x, y, label, va="center", fontsize=9)
+    for x, text in ((0.0, "input"), (1.0, f"hidden: {h} tansig"), (2.0, "output: purelin")):
+        ax.text(x, 0.62, text, ha="center", fontsize=9)
+    ax.set_title("Figure 2: the trained 3-5-3 perceptron (neuron labels: biases)")
+    ax.set_xlim(-0.3, 2.45)
+    ax.set_ylim(-0.62, 0.72)
+    ax.axis("off")
+    ax.plot([], [], color="tab:blue", lw=2, label="positive weight")
+    ax.plot([], [], color="tab:red", lw=2, label="negative weight")
+    ax.legend(loc="lower center", ncol=2, fontsize="small", frameon=False, bbox_to_anchor=(0.5, -0.08))
+    fig.tight_layout()
+    return fig
+
+
+def fig3_rbf_diagram(model, inputs=("θ", "ψ", "c"), outputs=("q1", "q2", "q3")) -> Figure:
+    """The paper's Figure 3 drawn from a grown :class:`~tricept_nb.rbf.NewRBRegressor`.
+
+    Inputs, one radbas neuron per centre in the order ``newrb`` picked them, linear outputs.
+    Inputs reach every neuron through its distance (thin grey lines, no weight); the output
+    connections' width is the weight's magnitude and the colour its sign. A hollow neuron's
+    centre repeats an input picked before: it adds a column equal to an earlier one.
+    """
+    _check_model(model, "NewRBRegressor", "centres_", inputs, outputs)
+    n = model.n_iter_
+    seen, repeats = set(), []
+    for k, c in enumerate(map(tuple, model.centres_)):
+        if c in seen:
+            repeats.append(k)
+        seen.add(c)
+    fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, max(3.0, 0.2 * n + 1.2)), dpi=DPI)
+    y_in, y_hid, y_out = _spread(len(inputs)) * 0.4, _spread(n), _spread(len(outputs)) * 0.4
+    for y0 in y_in:
+        for y1 in y_hid:
+            ax.plot([0.0, 1.0], [y0, y1], color="0.8", lw=0.4, zorder=1)
+    _draw_layer_links(ax, 1.0, y_hid, 2.0, y_out, model.coef_.T)
+    _draw_nodes(ax, 0.0, y_in, inputs, "0.35")
+    _draw_nodes(ax, 1.0, y_hid, [str(k + 1) for k in range(n)], "tab:purple", hollow=repeats,
+                size=min(420.0, 2600.0 / n))
+    _draw_nodes(ax, 2.0, y_out, outputs, "tab:green")
+    for x, text in ((0.0, "input"), (1.0, f"radbas: {n} neurons, spread {model.spread:g}"), (2.0, "output: purelin")):
+        ax.text(x, 0.56, text, ha="center", fontsize=9)
+    ax.set_title(f"Figure 3: the grown RBF network ({len(repeats)} of {n} centres repeat an earlier input)")
+    ax.set_xlim(-0.3, 2.3)
+    ax.set_ylim(-0.62, 0.62)
+    ax.axis("off")
+    ax.scatter([], [], s=60, color="tab:purple", label="new centre")
+    ax.scatter([], [], s=60, color="white", edgecolor="tab:purple", label="repeats an earlier input")
+    ax.plot([], [], color="tab:blue", lw=2, label="positive weight")
+    ax.plot([], [], color="tab:red", lw=2, label="negative weight")
+    ax.legend(loc="lower center", ncol=4, fontsize="x-small", frameon=False, bbox_to_anchor=(0.5, -0.06))
     fig.tight_layout()
     return fig
 
