@@ -33,6 +33,7 @@ sphinx:
   local_extensions:
     inline_scripts: _ext
     api_docstrings: _ext
+    verdict_summary: _ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc

@@ -54,3 +54,21 @@ def test_verdicts_come_from_one_vocabulary():
         verdicts.check_verdict("holds")
     rows = report._equation_rows() + report._table_rows(make_dataset(TriceptGeometry.paper_fit()))
     assert {r["verdict"] for r in rows} <= set(verdicts.VERDICTS)
+
+
+def test_report_rows_render_with_badges_links_and_printed_values():
+    table = pd.DataFrame([{"item": "Eq. (10)", "paper": report._g(6649422.0), "companion": "x", "verdict": "differs"},
+                          {"item": "Table 1, q1 min", "paper": report._g(470.2868), "companion": "y",
+                           "verdict": "reproduced"}])
+    md = report.to_markdown(table)
+    assert "[Eq. (10)](01_kinematics.ipynb#the-leg-lengths-eqs-1012)" in md
+    assert "| 6649422 |" in md and "| 470.2868 |" in md
+    assert "{bdg-warning}`differs`" in md and "{bdg-success}`reproduced`" in md
+    assert report.verdict_counts(table).startswith("2 rows: 1 reproduced, 1 differs")
+    summary = report.summary_markdown(table, prefix="chapters/")
+    assert "[1 cell of Table 1](chapters/02_data.ipynb#table-1-regenerated)" in summary
+
+
+def test_every_report_row_links_to_a_chapter():
+    rows = report._equation_rows()
+    assert all(report.section_of(r["item"]) for r in rows), [r["item"] for r in rows if not report.section_of(r["item"])]

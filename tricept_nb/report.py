@@ -13,6 +13,7 @@ import pandas as pd
 from . import experiments as ex
 from . import symbolic, trajectory
 from .bench import best_time
+from .book import as_printed
 from .cache import cached
 from .data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
 from .geometry import TriceptGeometry
@@ -23,7 +24,8 @@ from .rbf import NewRBRegressor
 from .reconstruction import fit_geometry
 from .verdicts import DIFFERS, NOT_TESTABLE, REPRODUCED, WRONG, check_verdict, claim_verdict
 
-__all__ = ["chapter_results", "reproduction_table", "timing_table", "figure_manifest_markdown", "to_markdown"]
+__all__ = ["chapter_results", "reproduction_table", "timing_table", "figure_manifest_markdown", "to_markdown",
+           "BADGES", "badge", "section_of", "verdict_counts", "summary_markdown"]
 
 SEEDS = [0, 1, 2, 3, 4]
 
@@ -47,7 +49,8 @@ def chapter_results() -> dict:
 
 
 def _g(x) -> str:
-    return f"{x:.4g}" if isinstance(x, (float, np.floating)) else str(x)
+    # The paper's value as the paper prints it ("470.2868", "6649422", "1.6e-9").
+    return as_printed(x) if isinstance(x, (int, float, np.integer, np.floating)) else str(x)
 
 
 def _equation_rows() -> list[dict]:
@@ -271,12 +274,119 @@ def figure_manifest_markdown() -> str:
     return "\n".join(lines) + "\n"
 
 
-def to_markdown(table: pd.DataFrame) -> str:
-    """A DataFrame as a Markdown table (pipes in cells escaped)."""
+#: The colour of each verdict's badge in the book (sphinx-design's badge roles).
+BADGES = {REPRODUCED: "success", DIFFERS: "warning", WRONG: "danger", NOT_TESTABLE: "info"}
+
+# Where each row is computed: an item (exact, else its start) → chapter[#section].
+_SECTIONS = {
+    "Eq. (1)": "01_kinematics.ipynb#loop-closure-eqs-1-and-2",
+    "Eq. (2)": "01_kinematics.ipynb#loop-closure-eqs-1-and-2",
+    "Eq. (3)": "03_mlp.ipynb", "Eq. (4)": "03_mlp.ipynb",
+    "Eq. (5)": "04_rbf.ipynb", "Eq. (6)": "04_rbf.ipynb", "Eq. (7)": "04_rbf.ipynb",
+    "Eq. (8)": "01_kinematics.ipynb#the-joint-positions-eq-8-and-the-base-eq-9",
+    "Eq. (9)": "01_kinematics.ipynb#the-joint-positions-eq-8-and-the-base-eq-9",
+    "Eq. (10)": "01_kinematics.ipynb#the-leg-lengths-eqs-1012",
+    "Eq. (11)": "01_kinematics.ipynb#the-leg-lengths-eqs-1012",
+    "Eq. (12)": "01_kinematics.ipynb#the-leg-lengths-eqs-1012",
+    "text after (8)": "01_kinematics.ipynb#the-leg-lengths-eqs-1012",
+    "(8) vs Figure 1": "01_kinematics.ipynb#the-passive-leg-eq-8-or-figure-1",
+    "Figure 1": "01_kinematics.ipynb#figure-1-redrawn",
+    "Figures 2": "03_mlp.ipynb",
+    "Figure 4": "02_data.ipynb#the-trajectory",
+    "Figures 5": "03_mlp.ipynb",
+    "Figure 7": "05_errors.ipynb",
+    "Section 4: dimensions": "02_data.ipynb#reconstructing-the-geometry-from-table-1",
+    "Section 4: 4818": "02_data.ipynb#the-data-set",
+    "Section 4.1": "03_mlp.ipynb",
+    "MLP": "03_mlp.ipynb",
+    "RBF": "04_rbf.ipynb",
+    "Section 4.4": "05_errors.ipynb",
+    "'proper accuracy'": "06_speed.ipynb",
+    "goal error": "05_errors.ipynb",
+    "Table 1": "02_data.ipynb#table-1-regenerated",
+    "Table 2": "02_data.ipynb#table-2-regenerated",
+    "Section 5": "06_speed.ipynb",
+    "Section 3": "04_rbf.ipynb",
+}
+
+
+def section_of(item: str) -> str | None:
+    """The chapter (and section) that computes the report row ``item``, as a link target
+    relative to the chapters, or None."""
+    if not isinstance(item, str):
+        raise TypeError(f"item={item!r} must be a str")
+    if item in _SECTIONS:
+        return _SECTIONS[item]
+    starts = [key for key in _SECTIONS if item.startswith(key)]
+    return _SECTIONS[max(starts, key=len)] if starts else None
+
+
+def badge(verdict: str) -> str:
+    """A verdict word as a coloured badge (MyST, sphinx-design)."""
+    return f"{{bdg-{BADGES[check_verdict(verdict)]}}}`{verdict}`"
+
+
+def _escape(value) -> str:
+    return str(value).replace("|", "\\|").replace("\n", " ")
+
+
+def to_markdown(table: pd.DataFrame, *, links: bool = True) -> str:
+    """A DataFrame as a Markdown table (pipes in cells escaped).
+
+    A report table (columns item, paper, companion, verdict) is rendered for reading: each item
+    linked to the chapter section that computes it (``links``), the verdict as a coloured badge.
+    """
     if not isinstance(table, pd.DataFrame):
         raise TypeError(f"table={type(table).__name__} must be a pandas DataFrame")
     cols = [str(c) for c in table.columns]
+    report = {"item", "verdict"} <= set(cols)
     out = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for row in table.itertuples(index=False):
-        out.append("| " + " | ".join(str(v).replace("|", "\\|").replace("\n", " ") for v in row) + " |")
+        cells = [_escape(v) for v in row]
+        if report:
+            values = dict(zip(cols, row, strict=True))
+            target = section_of(str(values["item"])) if links else None
+            if target:
+                cells[cols.index("item")] = f"[{cells[cols.index('item')]}]({target})"
+            cells[cols.index("verdict")] = badge(str(values["verdict"]))
+        out.append("| " + " | ".join(cells) + " |")
     return "\n".join(out) + "\n"
+
+
+def verdict_counts(table: pd.DataFrame) -> str:
+    """One line: how many rows, and how many of each verdict."""
+    check_dataframe(table, "table", ("verdict",))
+    counts = table["verdict"].value_counts()
+    return f"{len(table)} rows: " + ", ".join(f"{counts.get(v, 0)} {v}" for v in BADGES) + "\n"
+
+
+def summary_markdown(table: pd.DataFrame, *, prefix: str = "") -> str:
+    """The report at a glance: for each verdict, the rows that got it, each linked to the chapter
+    section that computes it; the cells of Tables 1–2 counted rather than listed.
+
+    Parameters
+    ----------
+    table : DataFrame
+        :func:`reproduction_table` (columns item and verdict at least).
+    prefix : str
+        The path from the reader's page to the chapters (``"chapters/"`` from the intro).
+    """
+    check_dataframe(table, "table", ("item", "verdict"))
+    if not isinstance(prefix, str):
+        raise TypeError(f"prefix={prefix!r} must be a str")
+    lines = []
+    for verdict, intro in ((REPRODUCED, "What holds"), (DIFFERS, "What differs"),
+                           (WRONG, "What cannot be right as printed"), (NOT_TESTABLE, "What cannot be tested")):
+        items = [str(i) for i in table.loc[table["verdict"] == verdict, "item"]]
+        if not items:
+            continue
+        linked = []
+        for item in (i for i in items if not i.startswith("Table ")):
+            target = section_of(item)
+            linked.append(f"[{_escape(item)}]({prefix}{target})" if target else _escape(item))
+        for number in ("1", "2"):
+            cells = sum(i.startswith(f"Table {number},") for i in items)
+            if cells:
+                linked.append(f"[{cells} cell{'s' * (cells > 1)} of Table {number}]({prefix}{_SECTIONS[f'Table {number}']})")
+        lines.append(f"- {badge(verdict)} **{intro}** ({len(items)}): " + "; ".join(linked) + ".")
+    return "\n".join(lines) + "\n"
