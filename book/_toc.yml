@@ -14,6 +14,7 @@ parts:
       - file: chapters/07_geometry
       - file: chapters/08_baselines
       - file: chapters/09_forward_kinematics
+      - file: chapters/11_conditioning
   - caption: Verdict
     chapters:
       - file: chapters/10_report
