@@ -555,6 +555,39 @@ def build_cases() -> list[Case]:
               {"results": None}, {"results": "dict"}, allow_none=("results",)),
         _case("report.timing_table", lambda results: _m("report").timing_table(results),
               {"results": None}, {"results": "dict"}, allow_none=("results",)),
+        _case("conditioning.homogeneous_jacobian", lambda poses, geometry, length, passive_leg: _m(
+                  "conditioning").homogeneous_jacobian(poses, geometry, length=length, passive_leg=passive_leg),
+              {"poses": P, "geometry": G, "length": 530.0, "passive_leg": "fixed"},
+              {"poses": "poses", "geometry": "geometry", "length": "positive", "passive_leg": "choice"}),
+        _case("conditioning.condition_numbers", lambda poses, geometry, length, passive_leg: _m(
+                  "conditioning").condition_numbers(poses, geometry, length=length, passive_leg=passive_leg),
+              {"poses": P, "geometry": G, "length": 530.0, "passive_leg": "fixed"},
+              {"poses": "poses", "geometry": "geometry", "length": "positive", "passive_leg": "choice"}),
+        _case("conditioning.condition_slices", lambda geometry, c_values, n_grid, length: _m(
+                  "conditioning").condition_slices(geometry, c_values, n_grid, length=length),
+              {"geometry": G, "c_values": None, "n_grid": 3, "length": 530.0},
+              {"geometry": "geometry", "c_values": "array1d", "n_grid": "count", "length": "positive"},
+              allow_none=("c_values",)),
+        _case("conditioning.conditioning_summary", lambda poses, geometries, length: _m(
+                  "conditioning").conditioning_summary(poses, geometries, length=length),
+              {"poses": P, "geometries": {"m": G}, "length": 530.0},
+              {"poses": "poses", "geometries": "dict", "length": "positive"}, exact={"geometries": [{"m": "x"}, {}]}),
+        _case("conditioning.surrogate_pose_errors", lambda poses, geometry, models, length: _m(
+                  "conditioning").surrogate_pose_errors(poses, geometry, models, length=length),
+              {"poses": P, "geometry": G, "models": {"m": SCALED[0]}, "length": 530.0},
+              {"poses": "poses", "geometry": "geometry", "models": "results", "length": "positive"},
+              exact={"models": [{"x": 3}]}),
+        _case("conditioning.error_bins", lambda per_pose, n_bins: _m("conditioning").error_bins(per_pose, n_bins),
+              {"per_pose": None, "n_bins": 2}, {"per_pose": "df"}),
+        _case("conditioning.error_correlations", lambda per_pose: _m("conditioning").error_correlations(per_pose),
+              {"per_pose": None}, {"per_pose": "df"}),
+        _case("conditioning.conditioning_study", lambda geometry_preset, n_box, n_grid, seed: _m(
+                  "conditioning").conditioning_study(geometry_preset, n_box, n_grid, seed),
+              {"geometry_preset": "paper_fit", "n_box": 10, "n_grid": 3, "seed": 0},
+              {"geometry_preset": "choice", "n_box": "count", "n_grid": "count", "seed": "seed"}),
+        _case("figures.fig_baselines", lambda tables, column: _m("figures").fig_baselines(tables, column),
+              {"tables": {("paper_fit", "trajectory"): pd.DataFrame({"model": ["a"], "max |error| box [mm]": [1.0]})},
+               "column": "max |error| box [mm]"}, {"tables": "dict"}, exact={"column": [None, 3, "nope"]}),
         _case("verdicts.check_verdict", lambda verdict: _m("verdicts").check_verdict(verdict),
               {"verdict": "reproduced"}, {"verdict": "choice"}),  # the message names what the word is
         _case("verdicts.claim_verdict", lambda holds: _m("verdicts").claim_verdict(holds), {"holds": True},
@@ -643,6 +676,7 @@ NO_INPUT = {
     "speed": set(),
     "verdicts": {"REPRODUCED", "DIFFERS", "WRONG", "NOT_TESTABLE", "VERDICTS"},
     "sweeps": {"BACKENDS"},
+    "conditioning": {"CHARACTERISTIC_LENGTH"},
     "book": {"MISSING", "SYMBOLS"},
     "readme": {"BEGIN", "END"},
     "notebook": {"ParameterError", "DEFAULT_TIMEOUT_S"},
@@ -651,7 +685,7 @@ NO_INPUT = {
 MODULES = ("geometry", "kinematics", "trajectory", "data", "reconstruction", "forward", "sensitivity",
            "baselines", "speed", "bench", "symbolic", "widgets", "notebook", "cache", "provenance",
            "experiments", "figures", "report", "paper", "paths", "rbf", "mlp", "validation", "verdicts",
-           "sweeps", "book", "readme")
+           "sweeps", "book", "readme", "conditioning")
 
 
 def classify(case: Case, param: str, value) -> tuple[str, str]:
