@@ -21,7 +21,7 @@ DPI = 150
 
 __all__ = ["mechanism_points", "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels",
            "fig2_mlp_diagram", "fig3_rbf_diagram", "fig4_input_distribution", "fig5_6_performance",
-           "fig_rbf_variants", "fig7_error_histograms", "fig_geometry_sweep", "save_figure"]
+           "fig_rbf_variants", "fig7_error_histograms", "fig_geometry_sweep", "fig_baselines", "save_figure"]
 
 
 def _check_model(model, kind: str, fitted: str, inputs, outputs) -> None:
@@ -360,7 +360,7 @@ def fig_geometry_sweep(table, paper: dict) -> Figure:
     check_dataframe(table, "table", ["a [mm]", *columns])
     if not isinstance(paper, dict) or any(c not in paper for c in columns):
         raise TypeError(f"paper={paper!r:.60} must map each of {columns} to the paper's MSE")
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, axes = plt.subplots(1, 2, figsize=(COLUMN_WIDTH, 3.4), dpi=DPI, layout="constrained")
     for ax, kind in zip(axes, ("normalized", "real"), strict=True):
         for net, color in (("MLP", "tab:blue"), ("RBF", "tab:green")):
             col = f"{net} {kind}"
@@ -368,10 +368,48 @@ def fig_geometry_sweep(table, paper: dict) -> Figure:
             ax.axhline(paper[col], color=color, ls="--", lw=1, label=f"{net} (paper)")
         ax.set_xlabel("moving-platform side a [mm]")
         ax.set_ylabel("test MSE" + (" [mm²]" if kind == "real" else " (normalized)"))
-        ax.set_title(f"{kind} data")
+        ax.set_title(f"{kind} data", fontsize="medium")
         ax.legend(fontsize="small")
         ax.grid(True, which="both", alpha=0.3)
-    fig.tight_layout()
+    return fig
+
+
+def fig_baselines(tables: dict, column: str = "max |error| box [mm]") -> Figure:
+    """Chapter 8 as a chart: one error measure of every model, per geometry and training set.
+
+    Parameters
+    ----------
+    tables : dict
+        ``(geometry, training)`` → :func:`tricept_nb.baselines.compare_baselines` output.
+    column : str
+        The measure drawn, on a log scale (default: the largest error over the workspace box).
+    """
+    if not isinstance(tables, dict) or not tables:
+        raise TypeError(f"tables={tables!r:.60} must be a non-empty dict of (geometry, training) → DataFrame")
+    for key, table in tables.items():
+        check_dataframe(table, f"tables[{key!r}]", ["model", column])
+    geometries = list(dict.fromkeys(g for g, _ in tables))
+    trainings = list(dict.fromkeys(t for _, t in tables))
+    models = list(next(iter(tables.values()))["model"])
+    fig, axes = plt.subplots(1, len(trainings), figsize=(COLUMN_WIDTH, 0.32 * len(models) * len(geometries) + 1.3),
+                             dpi=DPI, sharey=True, squeeze=False, layout="constrained")
+    height = 0.8 / len(geometries)
+    y = np.arange(len(models))
+    colors = ("tab:blue", "tab:orange", "tab:green", "tab:red")
+    for ax, training in zip(axes[0], trainings, strict=True):
+        for k, geometry in enumerate(geometries):
+            table = tables.get((geometry, training))
+            if table is None:
+                continue
+            values = table.set_index("model").loc[models, column].to_numpy(dtype=float)
+            ax.barh(y + (k - (len(geometries) - 1) / 2) * height, values, height, color=colors[k % 4], label=geometry)
+        ax.set_xscale("log")
+        ax.set_title(f"trained on the {training}", fontsize="medium")
+        ax.set_xlabel(column)
+        ax.grid(True, axis="x", which="both", alpha=0.3)
+    axes[0, 0].set_yticks(y, models, fontsize="small")
+    axes[0, 0].invert_yaxis()
+    axes[0, -1].legend(fontsize="small", title="geometry", title_fontsize="small")
     return fig
 
 
