@@ -22,6 +22,7 @@ from .paper import GOAL_ERROR, MLP, N_SAMPLES, RBF, TABLE1, TABLE2, TABLE_COLUMN
 from .provenance import read_manifest
 from .rbf import NewRBRegressor
 from .reconstruction import fit_geometry
+from .validation import check_dataframe
 from .verdicts import DIFFERS, NOT_TESTABLE, REPRODUCED, WRONG, check_verdict, claim_verdict
 
 __all__ = ["chapter_results", "reproduction_table", "timing_table", "figure_manifest_markdown", "to_markdown",
