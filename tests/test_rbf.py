@@ -163,3 +163,49 @@ def test_bad_parameters(kwargs, match):
 def test_predict_before_fit():
     with pytest.raises(NotFittedError):
         NewRBRegressor().predict(np.zeros((2, 3)))
+
+
+def _designrb_in_high_precision(x, y, spread, neurons, digits=60):
+    # The toolbox's selection (classical deflation, squared-cosine score, NaN → 0, first
+    # maximum) in 60-digit arithmetic: the limit the rounding choices approximate. A column
+    # deflated below 1e-30 is zero to those digits (a repeat's is about 1e-60).
+    import mpmath as mp
+
+    mp.mp.dps = digits
+    n = len(x)
+    b = mp.sqrt(-mp.log(mp.mpf("0.5"))) / spread
+    cols = [[mp.exp(-(mp.sqrt(sum((mp.mpf(float(x[i, k])) - mp.mpf(float(x[j, k]))) ** 2 for k in range(x.shape[1])))
+                       * b) ** 2) for i in range(n)] for j in range(n)]
+    d = [[mp.mpf(float(v)) for v in y[:, s]] for s in range(y.shape[1])]
+    dd = [sum(v * v for v in ds) for ds in d]
+    left, used = list(range(n)), []
+    for _ in range(neurons):
+        best, pick = mp.mpf(-1), None
+        for j in left:
+            pp = sum(v * v for v in cols[j])
+            score = mp.mpf(0)
+            for s, ds in enumerate(d):
+                pd_ = sum(a * c for a, c in zip(cols[j], ds, strict=True))
+                score += (pd_**2 / (dd[s] * pp)) ** 2 if pp > mp.mpf(10) ** (-digits // 2) else 0
+            if score > best:
+                best, pick = score, j
+        w = cols[pick]
+        ww = sum(v * v for v in w)
+        used.append(pick)
+        left.remove(pick)
+        for j in left:
+            a = sum(p * q for p, q in zip(w, cols[j], strict=True)) / ww
+            cols[j] = [p - q * a for p, q in zip(cols[j], w, strict=True)]
+    return used
+
+
+def test_distinct_candidates_are_what_exact_arithmetic_picks():
+    # Exactly, a repeat of a chosen input deflates to zero and is never picked: the toolbox
+    # in high precision picks what candidates="distinct" picks in floating point.
+    x, y, _ = _dwelling(2)
+    x, y = x[:30], y[:30]
+    exact = _designrb_in_high_precision(x, y, spread=1.0, neurons=5)
+    assert len({tuple(x[i]) for i in exact}) == len(exact)  # no repeats
+    distinct = NewRBRegressor(spread=1.0, max_neurons=5, candidates="distinct").fit(x, y)
+    first = {tuple(r): i for i, r in reversed(list(enumerate(x)))}
+    assert distinct.center_indices_.tolist() == [first[tuple(x[i])] for i in exact]
