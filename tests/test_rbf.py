@@ -81,6 +81,8 @@ def test_repeated_rows_are_candidates_only_with_candidates_all():
     distinct = NewRBRegressor(spread=1.0, max_neurons=25, candidates="distinct").fit(x, y)
     assert all_.n_distinct_ == distinct.n_distinct_ == n_distinct
     assert distinct.repeat_picks_ == 0
+    # The stable selection counts a repeat's rounding-noise column as dependent.
+    assert NewRBRegressor(spread=1.0, max_neurons=25, selection="stable").fit(x, y).repeat_picks_ == 0
     assert len(set(map(tuple, distinct.centres_))) == distinct.n_iter_
     # Each centre is the first row of its input.
     first = {tuple(r): i for i, r in reversed(list(enumerate(x)))}
