@@ -46,8 +46,16 @@ FORCE:
 figures: notebooks
 	@ls $(BUILD)/figures
 
+# nbval re-executes each notebook and compares its outputs with the committed ones, one notebook
+# per job, as many at once as there are cores (each job mostly waits on its kernel).
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+NBVAL := $(patsubst notebooks/%.ipynb,nbval-%,$(NOTEBOOKS))
 nbval: install
-	$(BIN)/python -m pytest -p no:cacheprovider --nbval notebooks --nbval-sanitize-with notebooks/sanitize.cfg -q
+	@$(MAKE) --no-print-directory -j$(JOBS) $(NBVAL)
+
+nbval-%: FORCE
+	@$(BIN)/python -m pytest -p no:cacheprovider --nbval notebooks/$*.ipynb --nbval-sanitize-with notebooks/sanitize.cfg \
+	  -q --no-header 2>&1 | sed "s|^|$*: |"; test $${PIPESTATUS[0]} -eq 0
 
 # Render the executed notebooks from build/notebooks (run `make notebooks` first).
 book-render: install
@@ -60,7 +68,9 @@ book: notebooks
 	@$(MAKE) --no-print-directory book-render JB_FLAGS=--quiet
 	@echo "The book is at $(CURDIR)/book/_build/html/index.html"
 
-test: unit notebooks nbval
+# The unit tests, the notebooks' re-execution and nbval are independent: run side by side.
+test: install
+	@$(MAKE) --no-print-directory -j3 unit notebooks nbval
 	$(BIN)/python -m tricept_nb.readme --check
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
