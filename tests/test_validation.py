@@ -126,3 +126,19 @@ def test_statistics_tables_read_dataframes_by_column_name():
     pd.testing.assert_frame_equal(trajectory.statistics_table(shuffled), expected)
     with pytest.raises(ValueError, match="data is a DataFrame with columns"):
         trajectory.statistics_table(pd.DataFrame(values))
+
+
+def test_speed_table_at_the_smallest_batch_chapter_6_allows():
+    from tricept_nb import speed
+    from tricept_nb.mlp import LMRegressor
+    from tricept_nb.rbf import NewRBRegressor
+
+    x = np.random.default_rng(1).uniform(0, 1, (30, 3))
+    sx, sy = trajectory.minmax_scaler(x), trajectory.minmax_scaler(x**2)
+    xs, ys = sx.transform(x), sy.transform(x**2)
+    mlp = speed.ScaledModel(LMRegressor(hidden_layer_size=2, max_epochs=2, random_state=0).fit(xs, ys), sx, sy)
+    rbf = speed.ScaledModel(NewRBRegressor(max_neurons=2).fit(xs, ys), sx, sy)
+    table = speed.speed_table(G, mlp, rbf, n_batch=1000, n_single=1000, repeat=1)
+    assert len(table) == 4
+    with pytest.raises(ValueError, match=r"n_single=2000 is outside the allowed range \[1, 1000\]"):
+        speed.speed_table(G, mlp, rbf, n_batch=1000, repeat=1)

@@ -255,4 +255,5 @@ def speed_report(geometry_preset: str, n_batch: int = 10**6, seed: int = 0) -> p
     n_batch = check_count(n_batch, "n_batch")
     seed = check_seed(seed)
     mlp, rbf = trained_pair(geometry, seed)
-    return speed_table(geometry, mlp, rbf, n_batch=n_batch, seed=seed)
+    # One-pose timings use the first 2000 poses of the batch, or all of a smaller one.
+    return speed_table(geometry, mlp, rbf, n_batch=n_batch, n_single=min(2000, n_batch), seed=seed)
