@@ -15,6 +15,7 @@ parts:
       - file: chapters/08_baselines
       - file: chapters/09_forward_kinematics
       - file: chapters/11_conditioning
+      - file: chapters/12_learning_curves
   - caption: Verdict
     chapters:
       - file: chapters/10_report

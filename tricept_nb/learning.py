@@ -1,0 +1,275 @@
+"""What a surrogate would need: learning curves over the workspace box (chapter 12).
+
+The paper's networks learn a trajectory and are scored on test rows of the same trajectory.
+A controller needs the largest error anywhere in the workspace. Here each network is trained
+on poses drawn uniformly from the box (chapter 8: a trajectory is not a training set) and
+scored by its largest leg error [mm] over evaluation poses of the whole box — random poses
+plus the 27 points of a 3×3×3 grid over it (corners, edge and face centres), where
+extrapolation errors peak. The MLP (LM, :class:`~tricept_nb.mlp.LMRegressor`) is swept over
+hidden neurons and training samples; the RBF (newrb, :class:`~tricept_nb.rbf.NewRBRegressor`)
+over neurons — one greedy growth gives every smaller network on the way — and samples. Every
+point is an independent task of :func:`tricept_nb.sweeps.run_sweep`.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+
+from .geometry import PRESETS, TriceptGeometry
+from .kinematics import inverse_kinematics
+from .mlp import LMRegressor
+from .paper import WORKSPACE
+from .rbf import NewRBRegressor, radbas_design
+from .speed import random_workspace_poses
+from .sweeps import run_sweep
+from .trajectory import minmax_scaler
+from .validation import (
+    check_choice,
+    check_count,
+    check_dataframe,
+    check_int_sequence,
+    check_real,
+    check_real_sequence,
+    check_seed,
+)
+
+__all__ = ["THRESHOLDS_MM", "evaluation_poses", "box_training_set", "mlp_point", "rbf_curve",
+           "learning_curves", "smallest_reaching", "reference_rows"]
+
+#: Machine-tool accuracies [mm] the chapter asks for: 10 µm and 1 µm.
+THRESHOLDS_MM = (0.01, 0.001)
+
+_COLUMNS = ("network", "size", "samples", "max |error| [mm]", "fit [s]", "predict [µs/pose]")
+
+
+def evaluation_poses(n_random: int = 20000, seed: int = 0) -> np.ndarray:
+    """``n_random`` uniform poses of the workspace box and the 27 points of a 3×3×3 grid.
+
+    Returns
+    -------
+    ndarray, shape (n_random + 27, 3)
+        θ, ψ [rad], c [mm].
+    """
+    n_random = check_count(n_random, "n_random")
+    seed = check_seed(seed)
+    axes = [np.linspace(*WORKSPACE[k], 3) for k in ("theta", "psi", "c")]
+    grid = np.array(np.meshgrid(*axes, indexing="ij")).reshape(3, -1).T
+    return np.vstack([random_workspace_poses(n_random, seed + 500), grid])
+
+
+def box_training_set(geometry: TriceptGeometry, n_samples: int, seed: int = 0):
+    """``n_samples`` uniform poses of the box, their exact legs, and [0, 1] scalers of both.
+
+    Returns
+    -------
+    x : ndarray, shape (n_samples, 3)
+        Poses, θ, ψ [rad], c [mm].
+    y : ndarray, shape (n_samples, 3)
+        Leg lengths q1..q3 [mm].
+    x_scaler, y_scaler : MinMaxScaler
+        Fitted on ``x`` and ``y``.
+    """
+    n_samples = check_count(n_samples, "n_samples", minimum=10)
+    x = random_workspace_poses(n_samples, check_seed(seed) + 3000)
+    y = inverse_kinematics(x, geometry)
+    return x, y, minmax_scaler(x), minmax_scaler(y)
+
+
+def _preset(geometry_preset: str) -> TriceptGeometry:
+    return TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+
+
+def _max_error(model, sx, sy, poses: np.ndarray, exact: np.ndarray) -> tuple[float, float]:
+    start = time.perf_counter()
+    pred = sy.inverse_transform(model.predict(sx.transform(poses)))
+    per_pose = (time.perf_counter() - start) / len(poses) * 1e6
+    return float(np.max(np.abs(pred - exact))), per_pose
+
+
+def _rbf_predict_time(xs: np.ndarray, centres: np.ndarray, spread: float) -> float:
+    # A k-neuron network's work: its radbas design matrix and the output layer's product.
+    coef = np.ones((len(centres), 3))
+    start = time.perf_counter()
+    radbas_design(xs, centres, spread) @ coef
+    return (time.perf_counter() - start) / len(xs) * 1e6
+
+
+def mlp_point(geometry_preset: str, hidden: int, n_samples: int, seed: int = 0, epochs: int = 200,
+              n_eval: int = 20000) -> dict:
+    """One MLP of the learning curve: 3-``hidden``-3, LM for ``epochs`` on box data.
+
+    Returns
+    -------
+    dict
+        ``network``, ``size`` (hidden neurons), ``samples``, ``max |error| [mm]`` over
+        :func:`evaluation_poses`, ``fit [s]`` and ``predict [µs/pose]`` (a batch of ``n_eval``).
+    """
+    geometry = _preset(geometry_preset)
+    hidden = check_count(hidden, "hidden", maximum=500)
+    epochs = check_count(epochs, "epochs", maximum=10000)
+    x, y, sx, sy = box_training_set(geometry, n_samples, seed)
+    poses = evaluation_poses(n_eval, seed)
+    model = LMRegressor(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed)
+    start = time.perf_counter()
+    model.fit(sx.transform(x), sy.transform(y))
+    fit_s = time.perf_counter() - start
+    err, per_pose = _max_error(model, sx, sy, poses, inverse_kinematics(poses, geometry))
+    return dict(zip(_COLUMNS, ("MLP", hidden, len(x), err, fit_s, per_pose), strict=True))
+
+
+def rbf_curve(geometry_preset: str, n_samples: int, neurons=(10, 25, 50, 100, 200, 400), seed: int = 0,
+              spread: float = 1.0, n_eval: int = 20000) -> list[dict]:
+    """The RBF networks of one newrb growth to ``max(neurons)`` on box data, at each count.
+
+    newrb is greedy, so the network after ``k`` neurons of a longer growth is the network a
+    growth stopped at ``k`` returns; its fit time is taken as the share k/K of the growth's
+    K neurons (each neuron costs about the same); its predict time is that of its radbas
+    design matrix and output product on the evaluation poses. A growth that reaches its goal
+    before a count ends the curve there.
+
+    Returns
+    -------
+    list of dict
+        One per count in ``neurons`` (below ``n_samples``), with the keys of :func:`mlp_point`.
+    """
+    geometry = _preset(geometry_preset)
+    neurons = check_int_sequence(neurons, "neurons", minimum=1, maximum=10000)
+    spread = check_real(spread, "spread", minimum=0.0, exclusive_minimum=True)
+    x, y, sx, sy = box_training_set(geometry, n_samples, seed)
+    counts = sorted(k for k in set(neurons) if k <= len(x))
+    if not counts:
+        raise ValueError(f"neurons={neurons!r}: none is at most n_samples={len(x)}")
+    poses = evaluation_poses(n_eval, seed)
+    exact = inverse_kinematics(poses, geometry)
+    model = NewRBRegressor(spread=spread, max_neurons=counts[-1])
+    start = time.perf_counter()
+    model.fit(sx.transform(x), sy.transform(y))
+    fit_s = time.perf_counter() - start
+    grown = len(model.loss_curve_)
+    xs = sx.transform(poses)
+    rows = []
+    for k, pred in enumerate(model.staged_predict(xs), start=1):
+        if k not in counts:
+            continue
+        err = float(np.max(np.abs(sy.inverse_transform(pred) - exact)))
+        rows.append(dict(zip(_COLUMNS, ("RBF", k, len(x), err, fit_s * k / grown,
+                                        _rbf_predict_time(xs, model.centres_[:k], spread)), strict=True)))
+    return rows
+
+
+def learning_curves(geometry_preset: str, hidden=(5, 10, 20), mlp_samples=(500, 2000),
+                    neurons=(10, 25, 50, 100, 200, 400), rbf_samples=(500,), seed: int = 0, epochs: int = 200,
+                    spread: float = 1.0, n_eval: int = 20000, n_jobs: int | None = 1,
+                    backend: str | None = None) -> pd.DataFrame:
+    """Every point of both learning curves on one preset, as tasks of :func:`~tricept_nb.sweeps.run_sweep`.
+
+    Parameters
+    ----------
+    geometry_preset : str
+        One of :data:`tricept_nb.PRESETS`.
+    hidden : sequence of int
+        Hidden neurons of the MLPs.
+    mlp_samples, rbf_samples : sequence of int
+        Training poses drawn from the box.
+    neurons : sequence of int
+        RBF neuron counts (one growth per sample count).
+    seed : int
+        Training poses, MLP initial weights and validation split, evaluation poses.
+    epochs : int
+        LM epochs at most (``max_fail`` may stop earlier).
+    spread : float
+        newrb spread, on [0, 1]-normalized poses.
+    n_eval : int
+        Random evaluation poses (plus the 27 grid points).
+    n_jobs : int or None
+        Workers; errors are identical whatever the number, times are not.
+    backend : str or None
+        joblib backend of :func:`~tricept_nb.sweeps.run_sweep` (``"dask"`` for a cluster).
+
+    Returns
+    -------
+    DataFrame
+        One row per network: ``network``, ``size``, ``samples``, ``max |error| [mm]``,
+        ``fit [s]``, ``predict [µs/pose]``.
+    """
+    _preset(geometry_preset)
+    hidden = check_int_sequence(hidden, "hidden", minimum=1, maximum=500)
+    mlp_samples = check_int_sequence(mlp_samples, "mlp_samples", minimum=10, maximum=10**6)
+    rbf_samples = check_int_sequence(rbf_samples, "rbf_samples", minimum=10, maximum=10**5)
+    common = dict(geometry_preset=geometry_preset, seed=check_seed(seed), n_eval=check_count(n_eval, "n_eval"))
+    mlp_tasks = [dict(common, hidden=h, n_samples=n, epochs=epochs) for n in mlp_samples for h in hidden]
+    rbf_tasks = [dict(common, n_samples=n, neurons=neurons, spread=spread) for n in rbf_samples]
+    mlp_rows = run_sweep(mlp_point, mlp_tasks, n_jobs=n_jobs, backend=backend)
+    rbf_rows = run_sweep(rbf_curve, rbf_tasks, n_jobs=n_jobs, backend=backend)
+    return pd.DataFrame([*mlp_rows, *(r for rows in rbf_rows for r in rows)], columns=list(_COLUMNS))
+
+
+def smallest_reaching(table: pd.DataFrame, thresholds=THRESHOLDS_MM) -> pd.DataFrame:
+    """Per network kind and threshold, the smallest network of ``table`` whose largest error is
+    at most the threshold (fewest neurons, then fewest samples), or a row saying none does.
+
+    Returns
+    -------
+    DataFrame
+        ``threshold [mm]``, the columns of :func:`learning_curves`, and ``reached`` (bool);
+        where none is reached, the best network of that kind instead.
+    """
+    table = check_dataframe(table, "table", _COLUMNS)
+    thresholds = check_real_sequence(thresholds, "thresholds", minimum=0.0, exclusive_minimum=True)
+    rows = []
+    for net in table["network"].unique():
+        sub = table[table["network"] == net]
+        for t in thresholds:
+            hit = sub[sub["max |error| [mm]"] <= t].sort_values(["size", "samples"], kind="stable")
+            best = hit.iloc[0] if len(hit) else sub.loc[sub["max |error| [mm]"].idxmin()]
+            rows.append({"threshold [mm]": t, **best.to_dict(), "reached": bool(len(hit))})
+    return pd.DataFrame(rows)
+
+
+def reference_rows(geometry_preset: str, baselines: pd.DataFrame, seed: int = 0, n_eval: int = 20000,
+                   repeat: int = 5) -> pd.DataFrame:
+    """The closed form and the most accurate model of chapter 8 (trained on the box), in the
+    columns of :func:`learning_curves`.
+
+    Parameters
+    ----------
+    geometry_preset : str
+    baselines : DataFrame
+        :func:`tricept_nb.baselines.compare_baselines` of the preset with ``training="box"``.
+    seed, n_eval : int
+        The evaluation poses of :func:`evaluation_poses`.
+    repeat : int
+        Timing runs of the closed form (the best is kept).
+
+    Returns
+    -------
+    DataFrame, shape (2, 6)
+        The closed form (its largest difference from :func:`~tricept_nb.inverse_kinematics`,
+        its batch time per pose, no fit) and the baseline (its largest error over chapter 8's
+        box, its fit time, its predict time per test row).
+    """
+    from .bench import best_time
+    from .data import dividerand
+    from .paper import N_SAMPLES
+    from .speed import closed_form_batch
+
+    geometry = _preset(geometry_preset)
+    baselines = check_dataframe(baselines, "baselines", ("model", "max |error| box [mm]", "fit [s]"))
+    predict = [c for c in baselines.columns if c.startswith("predict ")]
+    if len(predict) != 1:
+        raise ValueError("baselines has no single 'predict <n> [s]' column (compare_baselines' table)")
+    n_test = int(predict[0].split()[1])
+    repeat = check_count(repeat, "repeat", maximum=1000)
+    poses = evaluation_poses(n_eval, seed)
+    t, q = best_time(lambda: closed_form_batch(poses, geometry.a, geometry.b, geometry.d), repeat)
+    best = baselines.loc[baselines["max |error| box [mm]"].idxmin()]
+    n_fit = int(np.sum(dividerand(N_SAMPLES, check_seed(seed)) != "test"))
+    return pd.DataFrame([
+        ("closed form (10)-(12)", 0, 0, float(np.max(np.abs(q - inverse_kinematics(poses, geometry)))), 0.0,
+         t / len(poses) * 1e6),
+        (f"{best['model']} (chapter 8)", np.nan, n_fit, float(best["max |error| box [mm]"]), float(best["fit [s]"]),
+         float(best[predict[0]]) / n_test * 1e6),
+    ], columns=list(_COLUMNS))
