@@ -174,9 +174,8 @@ def fig1_mechanism_panels(panels, *, title: str | None = None) -> Figure:
     n = len(panels)
     fig = plt.figure(figsize=(COLUMN_WIDTH, COLUMN_WIDTH / n + 1.0), dpi=DPI)
     axes = []
-    for k, (label, pose, geometry, leg) in enumerate(panels):
-        ax = fig.add_subplot(1, n, k + 1, projection="3d")
-        axes.append(ax)
+    for k in range(n):
+        axes.append(fig.add_subplot(1, n, k + 1, projection="3d"))
     fig.subplots_adjust(left=0.02, right=0.96, bottom=0.16, top=0.86 if title else 0.92, wspace=0.15)
     for ax, (label, pose, geometry, leg) in zip(axes, panels, strict=True):
         fig1_mechanism(pose, geometry, passive_leg=leg, ax=ax, legend=False)
