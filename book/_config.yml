@@ -34,6 +34,7 @@ sphinx:
     inline_scripts: _ext
     api_docstrings: _ext
     verdict_summary: _ext
+    test_markers: _ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc

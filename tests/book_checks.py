@@ -40,3 +40,31 @@ def test_figures_are_embedded():
     assert images
     for src in images:
         assert (HTML / "chapters" / src).resolve().exists()
+
+
+def test_intro_opens_with_the_verdicts():
+    html = (HTML / "intro.html").read_text(encoding="utf-8")
+    glance = html.index("The verdict at a glance")
+    assert glance < html.index("What the paper claims")
+    assert re.search(r'class="[^"]*sd-badge[^"]*"[^>]*>reproduced<', html)
+    assert 'href="chapters/10_report.html"' in html
+
+
+@pytest.mark.parametrize("page", sorted((HTML / "chapters").glob("*.html")), ids=lambda p: p.name)
+def test_chapters_offer_their_notebook_and_hide_no_test_marker(page):
+    html = page.read_text(encoding="utf-8")
+    assert f"_sources/chapters/{page.stem}.ipynb" in html
+    assert "NBVAL_" not in html
+
+
+def test_the_api_reference_documents_the_package():
+    html = (HTML / "api.html").read_text(encoding="utf-8")
+    for name in ("tricept_nb.kinematics.inverse_kinematics", "tricept_nb.geometry.TriceptGeometry",
+                 "tricept_nb.book.markdown_table"):
+        assert f'id="{name}"' in html, name
+
+
+def test_the_data_set_and_figures_can_be_downloaded():
+    html = (HTML / "chapters" / "02_data.html").read_text(encoding="utf-8")
+    assert re.search(r'href="\.\./_downloads/[^"]+/tricept_paper_fit_fixed_4818_seed0\.csv"', html)
+    assert re.search(r'href="\.\./_downloads/[^"]+/fig4_input_distribution\.png"', html)
