@@ -16,6 +16,7 @@ parts:
       - file: chapters/09_forward_kinematics
       - file: chapters/11_conditioning
       - file: chapters/12_learning_curves
+      - file: chapters/13_compiled_speed
   - caption: Verdict
     chapters:
       - file: chapters/10_report

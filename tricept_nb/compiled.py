@@ -1,0 +1,234 @@
+"""The speed claim where a controller would run it: compiled code (numba), chapter 13.
+
+Chapter 6 times the closed form and the networks in Python, where the interpreter's overhead
+per call dwarfs a few dozen flops. Here the same three computations are compiled with numba
+(``@njit``, one thread, no fast-math: the same IEEE operations as numpy) and timed in one
+process, for one pose and for a batch:
+
+- the derived closed form (10)–(12), as :func:`tricept_nb.speed.closed_form_single`;
+- the paper's MLP with its scalings folded into the weights, as
+  :func:`tricept_nb.speed.mlp_single` (the folded weights are taken from it, so the two stay
+  one computation);
+- the paper's RBF network, as :func:`tricept_nb.speed.rbf_single`.
+
+Each compiled function is checked against the estimator's ``predict`` before it is timed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from numba import njit
+
+from .bench import best_time
+from .geometry import PRESETS, TriceptGeometry
+from .kinematics import inverse_kinematics
+from .speed import ScaledModel, mlp_single, random_workspace_poses, rbf_single, trained_pair
+from .validation import check_choice, check_count, check_geometry, check_seed
+
+__all__ = ["compiled_closed_form", "compiled_mlp", "compiled_rbf", "compiled_speed_table", "compiled_speed_report"]
+
+_S3 = math.sqrt(3.0)
+
+
+@njit(cache=True)
+def _closed_form_one(theta, psi, c, a, b, d, out):
+    ct, st, cp, sp = math.cos(theta), math.sin(theta), math.cos(psi), math.sin(psi)
+    common = a * a / 3 + b * b / 3 + c * c + d * d + 2 * d * c * ct * cp
+    out[0] = math.sqrt(common - (2 * a * b / 3) * ct - (2 * a / _S3) * c * st - (2 * b * d / _S3) * st * cp)
+    sym = common - a * b * (ct / 6 + cp / 2) + (a / _S3) * c * st + (b * d / _S3) * st * cp
+    anti = (a * b / (2 * _S3)) * sp * st + a * c * sp * ct + b * d * sp
+    out[1] = math.sqrt(sym + anti)
+    out[2] = math.sqrt(sym - anti)
+
+
+@njit(cache=True)
+def _closed_form_many(poses, a, b, d, out):
+    for n in range(poses.shape[0]):
+        _closed_form_one(poses[n, 0], poses[n, 1], poses[n, 2], a, b, d, out[n])
+
+
+@njit(cache=True)
+def _mlp_one(pose, w1, b1, w2, b2, hidden, out):
+    for j in range(w1.shape[0]):
+        z = b1[j]
+        for i in range(3):
+            z += w1[j, i] * pose[i]
+        hidden[j] = math.tanh(z)
+    for k in range(3):
+        y = b2[k]
+        for j in range(w1.shape[0]):
+            y += w2[k, j] * hidden[j]
+        out[k] = y
+
+
+@njit(cache=True)
+def _mlp_many(poses, w1, b1, w2, b2, out):
+    hidden = np.empty(w1.shape[0])
+    for n in range(poses.shape[0]):
+        _mlp_one(poses[n], w1, b1, w2, b2, hidden, out[n])
+
+
+@njit(cache=True)
+def _rbf_one(pose, centres, weight, coef, bias, out):
+    for k in range(3):
+        out[k] = bias[k]
+    for j in range(centres.shape[0]):
+        r2 = 0.0
+        for i in range(3):
+            diff = centres[j, i] - pose[i]
+            r2 += diff * diff * weight[i]
+        act = math.exp(-r2)
+        for k in range(3):
+            out[k] += act * coef[j, k]
+
+
+@njit(cache=True)
+def _rbf_many(poses, centres, weight, coef, bias, out):
+    for n in range(poses.shape[0]):
+        _rbf_one(poses[n], centres, weight, coef, bias, out[n])
+
+
+def _free_variables(func, names) -> tuple:
+    # The folded weights of speed.mlp_single / rbf_single, by name: one computation, not two.
+    cells = dict(zip(func.__code__.co_freevars, (c.cell_contents for c in func.__closure__ or ()), strict=True))
+    missing = [n for n in names if n not in cells]
+    if missing:  # pragma: no cover - guards a change of speed.py
+        raise RuntimeError(f"{func.__qualname__} no longer holds {missing}")
+    return tuple(np.ascontiguousarray(cells[n], dtype=float) for n in names)
+
+
+def _as_batch(poses) -> np.ndarray:
+    from .kinematics import check_poses
+
+    return np.ascontiguousarray(check_poses(poses), dtype=float)
+
+
+@njit(cache=True)
+def _closed_form_pose(pose, a, b, d, out):
+    _closed_form_one(pose[0], pose[1], pose[2], a, b, d, out)
+
+
+@njit(cache=True)
+def _mlp_pose(pose, w1, b1, w2, b2, out):
+    _mlp_one(pose, w1, b1, w2, b2, np.empty(w1.shape[0]), out)
+
+
+def _kernels(kind: str, subject) -> tuple:
+    """(one-pose kernel, batch kernel, their extra arguments) of a geometry or a network."""
+    if kind == "closed form":
+        g = check_geometry(subject, "geometry")
+        return _closed_form_pose, _closed_form_many, (g.a, g.b, g.d)
+    if kind == "MLP":
+        return _mlp_pose, _mlp_many, _free_variables(mlp_single(subject), ("w1", "b1", "w2", "b2"))
+    return _rbf_one, _rbf_many, _free_variables(rbf_single(subject), ("centres", "weight", "coef", "bias"))
+
+
+def _batch_function(kind: str, subject):
+    _, many, args = _kernels(kind, subject)
+
+    def evaluate(poses):
+        poses = _as_batch(poses)
+        out = np.empty_like(poses)
+        many(poses, *args, out)
+        return out
+
+    return evaluate
+
+
+def compiled_closed_form(geometry: TriceptGeometry):
+    """The closed form (10)–(12) compiled, as a function of poses.
+
+    Parameters
+    ----------
+    geometry : TriceptGeometry
+
+    Returns
+    -------
+    callable
+        ``f(poses) -> q``: poses, shape (n, 3), θ, ψ [rad], c [mm] → leg lengths (n, 3) [mm].
+    """
+    return _batch_function("closed form", geometry)
+
+
+def compiled_mlp(scaled: ScaledModel):
+    """The paper's MLP (an :class:`~tricept_nb.mlp.LMRegressor` in a ScaledModel) compiled:
+    ``f(poses) -> q`` [mm], shapes (n, 3) → (n, 3)."""
+    return _batch_function("MLP", scaled)
+
+
+def compiled_rbf(scaled: ScaledModel):
+    """The paper's RBF network (a :class:`~tricept_nb.rbf.NewRBRegressor` in a ScaledModel)
+    compiled: ``f(poses) -> q`` [mm], shapes (n, 3) → (n, 3)."""
+    return _batch_function("RBF", scaled)
+
+
+def compiled_speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *, n_batch: int = 10**6,
+                         n_single: int = 2000, repeat: int = 3, seed: int = 0) -> pd.DataFrame:
+    """Time per pose of the compiled closed form and networks, with their largest error [mm]
+    over the same ``n_batch`` random poses of the box.
+
+    Parameters
+    ----------
+    geometry : TriceptGeometry
+    mlp, rbf : ScaledModel
+        The trained networks (:func:`tricept_nb.speed.trained_pair`).
+    n_batch : int
+        Poses of the batch, and of the error measurement.
+    n_single : int
+        Poses timed one call at a time.
+    repeat : int
+        Timing runs; the best is kept.
+    seed : int
+        The random poses.
+
+    Returns
+    -------
+    DataFrame
+        One row per method: ``one call [µs]`` (the one-pose kernel called from Python, as a
+        Python controller would), ``in a compiled loop [ns/pose]`` (the batch kernel: what
+        compiled controller code pays per pose), ``<n_batch> poses [s]``, the ratios to the
+        compiled closed form, and ``max |error| [mm]`` against the exact leg lengths.
+    """
+    geometry = check_geometry(geometry)
+    n_batch = check_count(n_batch, "n_batch")
+    n_single = check_count(n_single, "n_single", maximum=n_batch)
+    repeat = check_count(repeat, "repeat", maximum=1000)
+    poses = np.ascontiguousarray(random_workspace_poses(n_batch, check_seed(seed)))
+    exact = inverse_kinematics(poses, geometry)
+    methods = {"closed form (10)-(12)": ("closed form", geometry, exact),
+               "MLP 3-5-3": ("MLP", mlp, mlp.predict(poses[:100])),
+               "RBF 20 neurons": ("RBF", rbf, rbf.predict(poses[:100]))}
+    rows = []
+    for name, (kind, subject, reference) in methods.items():
+        one, many, args = _kernels(kind, subject)
+        pred = np.empty_like(poses)
+        out = np.empty(3)
+        one(poses[0], *args, out)
+        many(poses, *args, pred)  # compiles (or loads) both kernels before timing
+        if not (np.allclose(out, pred[0], rtol=1e-12, atol=1e-9)
+                and np.allclose(pred[: len(reference[:100])], reference[:100], rtol=1e-9, atol=1e-6)):
+            raise RuntimeError(f"the compiled {name} disagrees with its Python form")
+        t_batch, _ = best_time(lambda many=many, args=args, pred=pred: many(poses, *args, pred), repeat)
+        t_single, _ = best_time(lambda one=one, args=args, out=out: [one(p, *args, out) for p in poses[:n_single]],
+                                repeat)
+        rows.append({"method": name, "one call [µs]": t_single / n_single * 1e6,
+                     "in a compiled loop [ns/pose]": t_batch / n_batch * 1e9,
+                     f"{n_batch:.0e} poses [s]": t_batch, "max |error| [mm]": float(np.max(np.abs(pred - exact)))})
+    table = pd.DataFrame(rows)
+    table.insert(2, "vs closed form (one)", table["one call [µs]"] / table["one call [µs]"].iloc[0])
+    table.insert(4, "vs closed form (loop)",
+                 table["in a compiled loop [ns/pose]"] / table["in a compiled loop [ns/pose]"].iloc[0])
+    return table
+
+
+def compiled_speed_report(geometry_preset: str, n_batch: int = 10**6, seed: int = 0) -> pd.DataFrame:
+    """:func:`compiled_speed_table` for a preset, with the networks of
+    :func:`tricept_nb.speed.trained_pair` (chapter 6's)."""
+    geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+    n_batch = check_count(n_batch, "n_batch")
+    seed = check_seed(seed)
+    mlp, rbf = trained_pair(geometry, seed)
+    return compiled_speed_table(geometry, mlp, rbf, n_batch=n_batch, seed=seed)
