@@ -143,9 +143,16 @@ def lab(tmp_path):
         except subprocess.TimeoutExpired:
             os.killpg(server.pid, signal.SIGKILL)
             server.wait()
-        survivors = _processes_with(marker.encode())
+        for _ in range(50):  # a kernel may still be on its way out
+            survivors = _processes_with(marker.encode())
+            if not survivors:
+                break
+            time.sleep(0.1)
         for pid in survivors:
-            os.kill(pid, signal.SIGKILL)
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
         assert not survivors, f"processes left behind: {survivors}"
         assert "Traceback" not in log.read_text(), log.read_text()
 
