@@ -37,8 +37,8 @@ notebooks: install
 	@$(MAKE) --no-print-directory -j2 $(EXECUTED)
 
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
-	@echo "papermill $< -> $@"
-	@$(BIN)/papermill --no-progress-bar --log-level WARNING --cwd notebooks -k python3 $< $@ \
+	@echo "run $< -> $@"
+	@$(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
 
 FORCE:
