@@ -246,7 +246,7 @@ def inspect_book(binary: str, pages: list[Path], shots: Path = SHOTS) -> dict[st
                 # A viewport as tall as the page: captureBeyondViewport shifts this theme's layout.
                 browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": min(seen["height"], 16000),
                              "deviceScaleFactor": 1, "mobile": False}, session=session)
-                shot = browser.send("Page.captureScreenshot", {"format": "png"}, session=session)
+                shot = browser.send("Page.captureScreenshot", {"format": "png", "optimizeForSpeed": True}, session=session)
                 browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": HEIGHT,
                              "deviceScaleFactor": 1, "mobile": False}, session=session)
                 (shots / (name.replace("/", "__").removesuffix(".html") + ".png")).write_bytes(
