@@ -40,7 +40,7 @@ def test_manifest_markdown_links_each_figure(tmp_path, monkeypatch):
     provenance.set_context("03_mlp", {"seeds": [0]})
     save_figure(plt.figure(), "fig5a_mlp_normalized")
     md = report.figure_manifest_markdown()
-    assert "{ref}`fig5a_mlp_normalized.png <fig5a_mlp_normalized>`" in md and "notebooks/03_mlp.ipynb" in md
+    assert "{ref}`fig5a_mlp_normalized.png <fig5a_mlp_normalized>`" in md and "[03_mlp](03_mlp.ipynb)" in md
 
 
 def test_verdicts_come_from_one_vocabulary():

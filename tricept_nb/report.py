@@ -7,6 +7,8 @@ arguments, so the report is regenerated with them and never typed by hand.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
@@ -267,11 +269,13 @@ def timing_table(results: dict | None = None) -> pd.DataFrame:
 def figure_manifest_markdown() -> str:
     """The figure manifest as a Markdown table, each figure linked to the cell that draws it."""
     manifest = read_manifest()
-    lines = ["| figure | drawn in | parameters | commit |", "|---|---|---|---|"]
+    # Three columns, the chapter by name: the table fits the book's column.
+    lines = ["| figure | drawn in | parameters; commit |", "|---|---|---|"]
     for name, entry in manifest.items():
-        nb = entry["notebook"] or "?"
+        nb = entry["notebook"]
+        chapter = f"[{Path(nb).stem}]({Path(nb).name})" if nb else "?"
         params = ", ".join(f"{k}={v}" for k, v in entry["parameters"].items())
-        lines.append(f"| {{ref}}`{entry['file']} <{name}>` | `{nb}` | {params} | `{entry['commit']}` |")
+        lines.append(f"| {{ref}}`{entry['file']} <{name}>` | {chapter} | {params}; `{entry['commit']}` |")
     return "\n".join(lines) + "\n"
 
 
