@@ -60,9 +60,9 @@ def fig_condition_slices(slices: dict) -> Figure:
             det = np.asarray(s["det"][k], dtype=float)
             if det.min() < 0 < det.max():
                 ax.contour(ps, th, det, levels=[0.0], colors="black", linewidths=1.5)
-            ax.set_title(f"{name}, c = {s['c'][k]:.0f} mm", fontsize="small")
+            ax.set_title(f"c = {s['c'][k]:.0f} mm", fontsize="small")
             if k == 0:
-                ax.set_ylabel("θ [°]")
+                ax.set_ylabel(f"{name}\nθ [°]")
             ax.set_aspect("equal")
         for ax in axes[-1]:
             ax.set_xlabel("ψ [°]")
