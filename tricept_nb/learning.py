@@ -161,7 +161,7 @@ def rbf_curve(geometry_preset: str, n_samples: int, neurons=(10, 25, 50, 100, 20
 
 
 def learning_curves(geometry_preset: str, hidden=(5, 10, 20), mlp_samples=(500, 2000),
-                    neurons=(10, 25, 50, 100, 200, 400), rbf_samples=(500,), seed: int = 0, epochs: int = 200,
+                    neurons=(10, 25, 50, 100, 200, 400), rbf_samples=(250, 500), seed: int = 0, epochs: int = 200,
                     spread: float = 1.0, n_eval: int = 20000, n_jobs: int | None = 1,
                     backend: str | None = None) -> pd.DataFrame:
     """Every point of both learning curves on one preset, as tasks of :func:`~tricept_nb.sweeps.run_sweep`.
