@@ -15,7 +15,7 @@ export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 
-.PHONY: install test unit notebooks nbval book book-render browser-check figures bench readme lint lab clean FORCE
+.PHONY: install test unit notebooks nbval book book-render book-checks browser-check figures bench readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -73,11 +73,14 @@ test: install
 	@$(MAKE) --no-print-directory -j3 unit notebooks nbval
 	$(BIN)/python -m tricept_nb.readme --check
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
-	@$(MAKE) --no-print-directory browser-check
+	@$(MAKE) --no-print-directory -j2 book-checks browser-check
 	$(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
 	@echo "make test: all checks passed"
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
+
+# The built book's HTML (tests/book_checks.py), beside the browser check below.
+book-checks: install
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
 
 # Every page of the built book in headless Chromium, offline, at 1280 px (tests/browser_check.py):
 # MathJax and JavaScript errors, requests off the machine, broken images, cut-off equations and
