@@ -20,7 +20,11 @@ import math
 
 import numpy as np
 import pandas as pd
-from numba import njit
+
+try:
+    from numba import njit
+except ImportError as err:  # pragma: no cover - numba is an optional extra of the library
+    raise ImportError("tricept_nb.compiled needs numba: pip install 'tricept_nb[compiled]'") from err
 
 from .bench import best_time
 from .geometry import PRESETS, TriceptGeometry
