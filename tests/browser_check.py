@@ -269,7 +269,7 @@ def _is_redirect(page: Path) -> bool:
 
 # index.html only redirects to the intro.
 PAGES = sorted(p for p in HTML.rglob("*.html")
-               if "_static" not in p.parts and "_sources" not in p.parts and not _is_redirect(p))
+               if not {"_static", "_sources", "_selftest"} & set(p.parts) and not _is_redirect(p))
 
 
 @pytest.fixture(scope="module")
@@ -321,6 +321,36 @@ def test_the_verdicts_are_on_screen(seen):
 def test_a_screenshot_of_every_page(seen):
     for page in PAGES:
         assert (SHOTS / (_ids(page).replace("/", "__").removesuffix(".html") + ".png")).stat().st_size > 10_000
+
+
+SELFTEST = r"""<!DOCTYPE html><html><head><meta charset="utf-8">
+<script>window.MathJax = {tex: {inlineMath: [["\\(", "\\)"]]}};</script>
+<script defer src="../_static/mathjax/tex-chtml.js"></script></head>
+<body><article class="bd-article" style="width: 600px; margin-left: 300px">
+<div class="math">\[\begin{split}a = b \tag{8}\end{split}\]</div>
+<table><tr><td style="white-space: nowrap">%s</td></tr></table>
+<img src="missing.png">
+<script>fetch("http://example.invalid/x").catch(() => {}); console.error("broken"); undefinedFunction();</script>
+</article></body></html>""" % ("wide " * 300)
+
+
+def test_the_check_sees_each_defect(tmp_path):
+    # A page with one of every defect: if the check misses one, it would miss it in the book too.
+    if BINARY is None:
+        pytest.skip(f"browser checks skipped: no Chromium found; {INSTALL_HINT}")
+    page = HTML / "_selftest" / "defects.html"
+    page.parent.mkdir(exist_ok=True)
+    try:
+        page.write_text(SELFTEST, encoding="utf-8")
+        found = inspect_book(BINARY, [page], shots=tmp_path)["_selftest/defects.html"]
+    finally:
+        page.unlink(missing_ok=True)
+        page.parent.rmdir()
+    assert found["merror"] and "split" in found["merror"][0]
+    assert any("undefinedFunction" in e for e in found["js"]) and any("broken" in e for e in found["console"])
+    assert found["remote"] == ["http://example.invalid/x"]
+    assert found["images"] == ["missing.png"]
+    assert any(c["what"] == "table" for c in found["clipped"])
 
 
 if __name__ == "__main__":
