@@ -54,6 +54,7 @@ _STRIP = [
     re.compile(r"^\s*\([\w\-]+\)=\s*$", re.M),  # labels
     re.compile(r"https?://\S+|doi:\S+"),
     re.compile(r"^\s*:[\w\-]+:.*$", re.M),     # directive options
+    re.compile(r"^#+\s*(?:Chapter\s*)?\d{1,2}\.", re.M),  # a chapter's number in its title
 ]
 _NUMBER = re.compile(r"(?<![\w.\-−/])[-−]?\d+(?:[ ,]\d{3})*(?:\.\d+)?(?:e[-+−]?\d+)?(?:[-–/]\d+(?:[-–/]\d+)*)?"
                      r"(?:\s?%)?(?![\w])")
