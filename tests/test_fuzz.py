@@ -588,6 +588,22 @@ def build_cases() -> list[Case]:
         _case("figures.fig_baselines", lambda tables, column: _m("figures").fig_baselines(tables, column),
               {"tables": {("paper_fit", "trajectory"): pd.DataFrame({"model": ["a"], "max |error| box [mm]": [1.0]})},
                "column": "max |error| box [mm]"}, {"tables": "dict"}, exact={"column": [None, 3, "nope"]}),
+        _case("animation.mechanism_animation", lambda poses, geometry, n_frames, interval_ms:
+              _m("animation").mechanism_animation(poses, geometry, n_frames=n_frames, interval_ms=interval_ms),
+              {"poses": P, "geometry": G, "n_frames": 2, "interval_ms": 100},
+              {"poses": "poses", "geometry": "geometry", "n_frames": "count", "interval_ms": "count"}),
+        _case("animation.animation_html", lambda anim: _m("animation").animation_html(anim),
+              {"anim": None}, {}, exact={"anim": [None, "html", 3]}),
+        _case("animation.save_animation", lambda anim, name: _m("animation").save_animation(anim, name),
+              {"anim": None, "name": "motion"}, {}, exact={"anim": [None, "html"]}),
+        _case("animation.save_html", lambda html, name: _m("animation").save_html(html, name),
+              {"html": "<script></script>", "name": "motion"}, {}, exact={"html": [None, 3, "no player"],
+                                                                          "name": [None, "", "a/b", ".x", 3]}),
+        _case("animation.offline_player", lambda html: _m("animation").offline_player(html),
+              {"html": "<p></p>"}, {}, exact={"html": [None, 3, b"bytes"]}),
+        _case("animation.motion_html", lambda geometry_preset, n_frames: _m("animation").motion_html(
+                  geometry_preset, n_frames), {"geometry_preset": "paper_fit", "n_frames": 2},
+              {"geometry_preset": "choice", "n_frames": "count"}),
         _case("verdicts.check_verdict", lambda verdict: _m("verdicts").check_verdict(verdict),
               {"verdict": "reproduced"}, {"verdict": "choice"}),  # the message names what the word is
         _case("verdicts.claim_verdict", lambda holds: _m("verdicts").claim_verdict(holds), {"holds": True},
@@ -679,13 +695,14 @@ NO_INPUT = {
     "conditioning": {"CHARACTERISTIC_LENGTH"},
     "book": {"MISSING", "SYMBOLS"},
     "readme": {"BEGIN", "END"},
+    "animation": {"MAX_FRAMES"},
     "notebook": {"ParameterError", "DEFAULT_TIMEOUT_S"},
 }
 
 MODULES = ("geometry", "kinematics", "trajectory", "data", "reconstruction", "forward", "sensitivity",
            "baselines", "speed", "bench", "symbolic", "widgets", "notebook", "cache", "provenance",
            "experiments", "figures", "report", "paper", "paths", "rbf", "mlp", "validation", "verdicts",
-           "sweeps", "book", "readme", "conditioning")
+           "sweeps", "book", "readme", "conditioning", "animation")
 
 
 def classify(case: Case, param: str, value) -> tuple[str, str]:

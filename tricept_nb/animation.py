@@ -16,9 +16,10 @@ from .figures import COLUMN_WIDTH, mechanism_points
 from .geometry import PASSIVE_LEG_MODELS, TriceptGeometry
 from .kinematics import check_poses, inverse_kinematics
 from .paths import figures_dir
-from .validation import check_count, check_geometry
+from .validation import check_choice, check_count, check_geometry
 
-__all__ = ["mechanism_animation", "save_animation", "offline_player", "MAX_FRAMES"]
+__all__ = ["mechanism_animation", "animation_html", "motion_html", "save_animation", "save_html", "offline_player",
+           "MAX_FRAMES"]
 
 #: Frames at most: each is a PNG inside the page.
 MAX_FRAMES = 200
@@ -107,6 +108,8 @@ _ICONS = {"fa fa-minus": "−", "fa fa-fast-backward": "⏮", "fa fa-step-backwa
 
 def offline_player(html: str) -> str:
     """matplotlib's JavaScript player with nothing fetched from the web."""
+    if not isinstance(html, str):
+        raise TypeError(f"html={html!r:.60} must be the player's HTML (a str)")
     out = _CDN_STYLESHEET.sub("", html)
     for icon, char in _ICONS.items():
         out = out.replace(f'<i class="{icon}"></i>', char)
@@ -115,18 +118,44 @@ def offline_player(html: str) -> str:
     return out
 
 
-def save_animation(anim: FuncAnimation, name: str) -> tuple[Path, str]:
-    """Write ``anim`` as a self-contained HTML player to ``build/figures/<name>.html``, record
-    it in the figure manifest, and return the path and the HTML (to display in a notebook)."""
+def animation_html(anim: FuncAnimation) -> str:
+    """``anim`` as a self-contained HTML player: frames embedded as JPEG, no web resources."""
     if not isinstance(anim, FuncAnimation):
         raise TypeError(f"anim={anim!r} must be a matplotlib FuncAnimation")
+    with plt.rc_context({"animation.frame_format": "jpeg"}):  # a third of the PNG frames' size
+        return offline_player(anim.to_jshtml(default_mode="loop", embed_frames=True))
+
+
+def motion_html(geometry_preset: str, n_frames: int = 40) -> str:
+    """The paper's trajectory (:func:`tricept_nb.trajectory.paper_trajectory`) played on the
+    preset's mechanism, as :func:`animation_html` (a pure function of its arguments, so it can
+    be cached)."""
+    from .geometry import PRESETS
+    from .trajectory import paper_trajectory
+
+    check_choice(geometry_preset, "geometry_preset", PRESETS)
+    return animation_html(mechanism_animation(paper_trajectory().poses, TriceptGeometry.preset(geometry_preset),
+                                              n_frames=n_frames))
+
+
+def save_html(html: str, name: str) -> Path:
+    """Write an animation's HTML to ``build/figures/<name>.html`` and record it in the figure
+    manifest."""
+    if not isinstance(html, str) or "<script" not in html:
+        raise TypeError("html must be the HTML of an animation player (animation_html)")
     if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
         raise ValueError(f"name={name!r} must be a plain file stem such as 'mechanism_motion'")
     from .provenance import record, staged_path
 
-    with plt.rc_context({"animation.frame_format": "jpeg"}):  # a third of the PNG frames' size
-        html = offline_player(anim.to_jshtml(default_mode="loop", embed_frames=True))
     path = figures_dir() / f"{name}.html"
     staged_path(path).write_text(html, encoding="utf-8")
     record(name, path)
-    return path, html
+    return path
+
+
+def save_animation(anim: FuncAnimation, name: str) -> tuple[Path, str]:
+    """:func:`animation_html` of ``anim`` written by :func:`save_html`; the path and the HTML."""
+    html = animation_html(anim)
+    if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
+        raise ValueError(f"name={name!r} must be a plain file stem such as 'mechanism_motion'")
+    return save_html(html, name), html
