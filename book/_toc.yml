@@ -17,6 +17,7 @@ parts:
       - file: chapters/11_conditioning
       - file: chapters/12_learning_curves
       - file: chapters/13_compiled_speed
+      - file: chapters/14_motion
   - caption: Verdict
     chapters:
       - file: chapters/10_report

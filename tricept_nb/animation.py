@@ -5,6 +5,7 @@ JavaScript player, every frame embedded as PNG), so it plays in the static book 
 
 from __future__ import annotations
 
+import hashlib
 import re
 from pathlib import Path
 
@@ -101,9 +102,9 @@ def mechanism_animation(poses, geometry: TriceptGeometry, *, n_frames: int = 40,
 # matplotlib's player takes its button icons from Font Awesome on a CDN: the stylesheet is
 # dropped and each icon replaced by a character, so the page loads nothing from the web.
 _CDN_STYLESHEET = re.compile(r'<link rel="stylesheet"\s*href="https://[^"]*font-awesome[^"]*">\s*')
-_ICONS = {"fa fa-minus": "−", "fa fa-fast-backward": "⏮", "fa fa-step-backward": "◀|",
-          "fa fa-play fa-flip-horizontal": "◀", "fa fa-pause": "⏸", "fa fa-play": "▶",
-          "fa fa-step-forward": "|▶", "fa fa-fast-forward": "⏭", "fa fa-plus": "+"}
+_ICONS = {"fa fa-minus": "−", "fa fa-fast-backward": "«", "fa fa-step-backward": "◀|",
+          "fa fa-play fa-flip-horizontal": "◀", "fa fa-pause": "||", "fa fa-play": "▶",
+          "fa fa-step-forward": "|▶", "fa fa-fast-forward": "»", "fa fa-plus": "+"}
 
 
 def offline_player(html: str) -> str:
@@ -115,6 +116,10 @@ def offline_player(html: str) -> str:
         out = out.replace(f'<i class="{icon}"></i>', char)
     if "https://" in out or 'class="fa ' in out:
         raise RuntimeError("the animation player still refers to the web; matplotlib's template changed")
+    # The player's element ids are a random uuid: replaced by a digest of the page, the same
+    # animation gives the same bytes.
+    for uid in set(re.findall(r"(?<=anim)[0-9a-f]{32}", out)):
+        out = out.replace(uid, hashlib.sha256(out.replace(uid, "").encode()).hexdigest()[:32])
     return out
 
 
