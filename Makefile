@@ -69,8 +69,11 @@ book: notebooks
 	@echo "The book is at $(CURDIR)/book/_build/html/index.html"
 
 # The unit tests, the notebooks' re-execution and nbval are independent: run side by side.
+# The notebooks run once (make notebooks); their outputs are compared with the committed ones
+# as nbval compares them (tests/outputs_check.py), without executing them a second time.
 test: install
-	@$(MAKE) --no-print-directory -j3 unit notebooks nbval
+	@$(MAKE) --no-print-directory -j2 unit notebooks
+	$(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
 	$(BIN)/python -m tricept_nb.readme --check
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
 	@$(MAKE) --no-print-directory -j2 book-checks browser-check
