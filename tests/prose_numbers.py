@@ -55,6 +55,7 @@ _STRIP = [
     re.compile(r"https?://\S+|doi:\S+"),
     re.compile(r"^\s*:[\w\-]+:.*$", re.M),     # directive options
     re.compile(r"^#+\s*(?:Chapter\s*)?\d{1,2}\.", re.M),  # a chapter's number in its title
+    re.compile(r"^\s*\d{1,2}\.(?=\s)", re.M),  # an ordered list's item numbers
 ]
 _NUMBER = re.compile(r"(?<![\w.\-−/])[-−]?\d+(?:[ ,]\d{3})*(?:\.\d+)?(?:e[-+−]?\d+)?(?:[-–/]\d+(?:[-–/]\d+)*)?"
                      r"(?:\s?%)?(?![\w])")

@@ -45,3 +45,12 @@ def test_bad_input():
         mechanism_animation(np.zeros((3, 3)) + [0, 0, 500], TriceptGeometry.machine_size(), n_frames=10)
     with pytest.raises(TypeError, match="anim="):
         save_animation("not an animation", "x")
+
+
+def test_the_same_animation_gives_the_same_bytes(poses):
+    from tricept_nb.animation import animation_html
+
+    g = TriceptGeometry.machine_size()
+    a = animation_html(mechanism_animation(poses, g, n_frames=2))
+    b = animation_html(mechanism_animation(poses, g, n_frames=2))
+    assert a == b

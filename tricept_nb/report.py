@@ -179,7 +179,7 @@ def _network_rows(res: dict) -> list[dict]:
                               "convergence",
                  "verdict": REPRODUCED})
     for r in ex.fractions_table(res["mlp"] + res["rbf"]).itertuples(index=False):
-        rows.append({"item": f"Section 4.4, {r.network} {r.data}", "paper": r.paper,
+        rows.append({"item": f"Section 4.4, {r.network} {r.data}, {r.paper}", "paper": r.paper,
                      "companion": f"share below the level: {r[3]:.3f} (range {r.range})",
                      "verdict": r.verdict})
     speed = res["speed"]
