@@ -69,6 +69,17 @@ def test_chapter_notebook_stops_on_a_bad_value(tmp_path):
     assert "\n" not in str(info.value)  # one line, not papermill's traceback
 
 
+def test_chapter_1_runs_at_the_smallest_n_check(tmp_path, monkeypatch):
+    # n_check = 1 used to fail: no pose with a small tilt left the maximum of an empty array.
+    from pathlib import Path
+
+    monkeypatch.setenv("TRICEPT_BUILD", str(tmp_path / "build"))
+    nb = Path(__file__).resolve().parents[1] / "notebooks" / "01_kinematics.ipynb"
+    run_notebook(nb, tmp_path / "out.ipynb", {"n_check": 1}, kernel_name="python3")
+    assert "no pose with a tilt below" in (tmp_path / "out.ipynb").read_text() or \
+        "for tilts below" in (tmp_path / "out.ipynb").read_text()
+
+
 def test_list_checks():
     from tricept_nb.notebook import check_choice_list, check_int_list
 
