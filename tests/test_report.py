@@ -72,3 +72,19 @@ def test_report_rows_render_with_badges_links_and_printed_values():
 def test_every_report_row_links_to_a_chapter():
     rows = report._equation_rows()
     assert all(report.section_of(r["item"]) for r in rows), [r["item"] for r in rows if not report.section_of(r["item"])]
+
+
+def test_beyond_the_paper_rows_name_their_chapters():
+    curves = pd.DataFrame([{"network": "RBF", "size": 200, "samples": 500, "max |error| [mm]": 0.0078},
+                           {"network": "MLP", "size": 5, "samples": 500, "max |error| [mm]": 0.09}])
+    kappa = pd.DataFrame({"κ": [5.0, 9.8]})
+    res = {"learning": {"paper_fit": curves},
+           "conditioning": {"paper_fit": {"per_pose": kappa, "correlations": {"MLP pose error [mm]": 0.5}}}}
+    rows = {r["item"]: r for r in report._beyond_rows(res)}
+    learning = rows["'proper accuracy', what it would take (chapter 12)"]
+    assert "paper_fit, 10 µm: RBF 200 on 500 poses (7.8 µm)" in learning["companion"]
+    assert "paper_fit, 1 µm: none of the sizes tried (best RBF 200, 7.8 µm)" in learning["companion"]
+    assert report.section_of(learning["item"]) == "12_learning_curves.ipynb"
+    cond = rows["Section 4: the workspace's conditioning (chapter 11)"]
+    assert "κ 5 – 9.8" in cond["companion"] and report.section_of(cond["item"]) == "11_conditioning.ipynb"
+    assert report.section_of("Section 5: speed, compiled (chapter 13)") == "13_compiled_speed.ipynb"

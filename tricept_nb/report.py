@@ -48,6 +48,23 @@ def chapter_results() -> dict:
         "fits": cached(fit_geometry, equations="derived", passive_leg="fixed"),
         "printed_fits": cached(fit_geometry, equations="printed", passive_leg="fixed"),
         "speed": cached(speed_report, "paper_fit", n_batch=1000000, seed=0),
+        **_beyond_results(),
+    }
+
+
+#: The beyond-the-paper studies as chapters 11–13 run them by default (the same calls, so the
+#: report reads their cache).
+BEYOND_GEOMETRIES = ("paper_fit", "machine_size")
+
+
+def _beyond_results() -> dict:
+    from . import compiled, conditioning, learning
+
+    return {
+        "conditioning": {g: cached(conditioning.conditioning_study, g, 20000, 61, 0) for g in BEYOND_GEOMETRIES},
+        "learning": {g: cached(learning.learning_curves, g, [5, 10, 20], [500, 2000], [10, 25, 50, 100, 200, 400],
+                               [250, 500], 0, 200, 1.0, 20000, 1) for g in ("machine_size", "paper_fit")},
+        "compiled": cached(compiled.compiled_speed_report, "paper_fit", n_batch=1000000, seed=0),
     }
 
 
@@ -192,6 +209,42 @@ def _network_rows(res: dict) -> list[dict]:
                  "companion": "1e-3 is compared with MSEs in normalized units and in mm²; 1e-3 mm² is an RMS "
                               "error of 32 µm, 1e-3 normalized² one of 6 mm: one level for two units",
                  "verdict": WRONG})
+    rows += _beyond_rows(res)
+    return rows
+
+
+def _beyond_rows(res: dict) -> list[dict]:
+    # Chapters 11–12: what a surrogate would need, and where the workspace is ill-conditioned.
+    rows = []
+    if "learning" in res:
+        parts = []
+        for g, curves in res["learning"].items():
+            for target in (0.01, 0.001):
+                ok = curves[curves["max |error| [mm]"] <= target]
+                if len(ok):
+                    best = ok.sort_values(["size", "samples"]).iloc[0]
+                    parts.append(f"{g}, {target * 1000:g} µm: {best['network']} {int(best['size'])} on "
+                                 f"{int(best['samples'])} poses ({best['max |error| [mm]'] * 1000:.2g} µm)")
+                else:
+                    best = curves.sort_values("max |error| [mm]").iloc[0]
+                    parts.append(f"{g}, {target * 1000:g} µm: none of the sizes tried (best {best['network']} "
+                                 f"{int(best['size'])}, {best['max |error| [mm]'] * 1000:.2g} µm)")
+        rows.append({"item": "'proper accuracy', what it would take (chapter 12)",
+                     "paper": "the networks replace the kinematics with proper accuracy",
+                     "companion": "trained on poses of the whole box, the smallest network reaching a maximum error "
+                                  "over the box of: " + "; ".join(parts),
+                     "verdict": DIFFERS})
+    if "conditioning" in res:
+        parts = []
+        for g, study in res["conditioning"].items():
+            k = study["per_pose"]["κ"]
+            rho = study["correlations"]["MLP pose error [mm]"]
+            parts.append(f"{g}: κ {k.min():.3g} – {k.max():.3g}, rank correlation of the MLP's pose error with κ "
+                         f"{rho:+.2f}")
+        rows.append({"item": "Section 4: the workspace's conditioning (chapter 11)", "paper": "not discussed",
+                     "companion": "condition number of the inverse-kinematics Jacobian over the box: "
+                                  + "; ".join(parts),
+                     "verdict": NOT_TESTABLE})
     return rows
 
 
@@ -259,6 +312,14 @@ def timing_table(results: dict | None = None) -> pd.DataFrame:
                       + ("; no network is even twice as fast as the exact closed form" if fastest > 0.5
                          else "; a network is over twice as fast somewhere, at the error above"),
          "verdict": claim_verdict(bool(fastest <= 0.5))},
+        *([] if "compiled" not in res else [{
+            "item": "Section 5: speed, compiled (chapter 13)",
+            "paper": "networks 'considerably faster than robot's normal kinematic calculation'",
+            "companion": "numba, in a compiled loop: " + ", ".join(
+                f"{m} {r:.2f}× the closed form's time" for m, r in zip(
+                    res["compiled"]["method"], res["compiled"]["vs closed form (loop)"], strict=True)
+                if "closed form" not in m),
+            "verdict": claim_verdict(bool(res["compiled"]["vs closed form (loop)"].iloc[1:].min() < 0.5))}]),
         {"item": "Section 3: RBF trains faster", "paper": "RBF networks usually train much faster than an MLP",
          "companion": f"fit on the normalized data: newrb (20 neurons) {t_rbf:.2f} s, trainlm (222 epochs) "
                       f"{t_mlp:.2f} s",
@@ -311,6 +372,9 @@ _SECTIONS = {
     "Table 1": "02_data.ipynb#table-1-regenerated",
     "Table 2": "02_data.ipynb#table-2-regenerated",
     "Section 5": "06_speed.ipynb",
+    "Section 5: speed, compiled": "13_compiled_speed.ipynb",
+    "'proper accuracy', what it would take": "12_learning_curves.ipynb",
+    "Section 4: the workspace's conditioning": "11_conditioning.ipynb",
     "Section 3": "04_rbf.ipynb",
 }
 
