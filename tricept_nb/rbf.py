@@ -171,10 +171,9 @@ class NewRBRegressor(MultiOutputRegressor):
         check_estimator_params(self, NEWRB_PARAMS)
 
         def positive(name, strict):
+            # Kind and finiteness are checked above; here only the sign.
             v = getattr(self, name)
-            ok = (not isinstance(v, (bool, np.bool_)) and isinstance(v, (int, float, np.integer, np.floating))
-                  and np.isfinite(v) and (v > 0 if strict else v >= 0))
-            if not ok:
+            if not (v > 0 if strict else v >= 0):
                 raise ValueError(f"{name}={v!r} must be a finite number {'>' if strict else '>='} 0")
 
         positive("spread", True)
@@ -207,8 +206,9 @@ class NewRBRegressor(MultiOutputRegressor):
         _, first, inverse = np.unique(X, axis=0, return_index=True, return_inverse=True)
         inverse = inverse.ravel()
         self.n_distinct_ = int(len(first))
+        firsts = np.sort(first)  # each distinct input's first row, in row order
         if self.group_repeats:
-            rows, members = X[np.sort(first)], np.argsort(np.argsort(first))[inverse]
+            rows, members = X[firsts], np.argsort(np.argsort(first))[inverse]
         else:  # every row its own row and column, as a plain transcription
             rows, members = X, np.arange(len(X))
         weight = np.bincount(members).astype(float)
@@ -216,7 +216,7 @@ class NewRBRegressor(MultiOutputRegressor):
             copies = weight.copy()
         else:
             copies = np.zeros(len(rows))
-            copies[members[np.sort(first)]] = 1.0
+            copies[members[firsts]] = 1.0
         taken = np.zeros(len(rows), dtype=int)
         t_sum = np.zeros((len(rows), t.shape[1]))
         np.add.at(t_sum, members, t)
@@ -247,7 +247,6 @@ class NewRBRegressor(MultiOutputRegressor):
                     w -= basis @ (basis.T @ (weight * w))
                 w /= np.sqrt(weight @ (w * w))
                 basis = np.hstack([basis, w[:, np.newaxis]])
-            # The row index of the candidate: its first row, or for a copy the next one.
             # The candidate's training row: for a copy, the next row holding the same input.
             taken[pick] += 1
             used.append(int(np.flatnonzero(members == pick)[taken[pick] - 1]))

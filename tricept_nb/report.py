@@ -147,34 +147,48 @@ def _kink(curve: np.ndarray, start: int) -> int:
     return int(np.argmax(np.abs(np.diff(slope[start:]))) + start + 1)
 
 
-def _mse_range_row(item: str, paper: float, values, what: str, link: str) -> dict:
-    lo, hi = float(np.min(values)), float(np.max(values))
-    inside = lo <= paper <= hi
-    side = "inside" if inside else ("below" if paper < lo else "above")
-    return {"item": item, "paper": _g(paper),
-            "companion": f"{what}: {lo:.2g} – {hi:.2g}; the paper's value lies {side} the range ({link})",
-            "verdict": REPRODUCED if inside else DIFFERS}
+def _network_ranges(res: dict) -> list[dict]:
+    # The networks' MSE as ranges: the MLP's test MSE over seeds and both trainlm scalings, the
+    # RBF's training MSE over seeds and newrb variants at the paper's neuron counts; each with
+    # the paper's value, the side of the range it lies on, and the variants that reach it.
+    out = []
+    for data, key in (("normalized", "mse_normalized"), ("real", "mse_real")):
+        tests = [r.test_mse for runs in (res["mlp"], res["mlp_sum"]) for r in runs if r.data == data]
+        out.append({"network": "MLP", "data": data, "neurons": None, "paper": MLP[key],
+                    "lo": float(np.min(tests)), "hi": float(np.max(tests)), "reached by": [], "variants": 2})
+    ranges = ex.rbf_range_table(ex.rbf_curves(res["rbf_variants"]))
+    for data, key, n in (("normalized", "mse_normalized", RBF["max_neurons"]),
+                         ("real", "mse_real", RBF["neurons_at_mse_real"])):
+        sub = ranges[(ranges.data == data) & (ranges.neurons == n)]
+        out.append({"network": "RBF", "data": data, "neurons": n, "paper": RBF[key],
+                    "lo": float(sub["min"].min()), "hi": float(sub["max"].max()),
+                    "reached by": sub.loc[sub["min"] <= RBF[key], "variant"].tolist(), "variants": len(sub)})
+    for r in out:
+        r["side"] = "inside" if r["lo"] <= r["paper"] <= r["hi"] else ("below" if r["paper"] < r["lo"] else "above")
+    return out
+
+
+def _toolbox_repeats(res: dict) -> tuple[int, int]:
+    # Fewest and most repeat picks of newrb as the toolbox runs it, over seeds and data.
+    curves = ex.rbf_curves(res["rbf_variants"])
+    repeats = curves[curves.variant == "toolbox"].groupby(["data", "seed"])["repeat picks"].max()
+    return int(repeats.min()), int(repeats.max())
 
 
 def _network_rows(res: dict) -> list[dict]:
     rows = []
-    for data, key in (("normalized", "mse_normalized"), ("real", "mse_real")):
-        tests = [r.test_mse for runs in (res["mlp"], res["mlp_sum"]) for r in runs if r.data == data]
-        rows.append(_mse_range_row(f"MLP MSE, {data} data", MLP[key], tests,
-                                   f"test MSE over {len(SEEDS)} seeds and both trainlm scalings",
-                                   "chapter 3, Which trainlm"))
-    curves = ex.rbf_curves(res["rbf_variants"])
-    ranges = ex.rbf_range_table(curves)
-    for data, key, n in (("normalized", "mse_normalized", RBF["max_neurons"]),
-                         ("real", "mse_real", RBF["neurons_at_mse_real"])):
-        sub = ranges[(ranges.data == data) & (ranges.neurons == n)]
-        row = _mse_range_row(f"RBF MSE, {data} data, {n} neurons", RBF[key], list(sub["min"]) + list(sub["max"]),
-                             f"training MSE over {len(SEEDS)} seeds and {len(sub)} newrb variants",
-                             "chapter 4, What the numerics decide")
-        reach = sub.loc[sub["min"] <= RBF[key], "variant"].tolist()
-        if reach:
-            row["companion"] += "; reached by: " + ", ".join(reach)
-        rows.append(row)
+    for r in _network_ranges(res):
+        if r["network"] == "MLP":
+            item, what, link = (f"MLP MSE, {r['data']} data", f"test MSE over {len(SEEDS)} seeds and both trainlm "
+                                "scalings", "chapter 3, Which trainlm")
+        else:
+            item, what, link = (f"RBF MSE, {r['data']} data, {r['neurons']} neurons", f"training MSE over "
+                                f"{len(SEEDS)} seeds and {r['variants']} newrb variants",
+                                "chapter 4, What the numerics decide")
+        companion = (f"{what}: {r['lo']:.2g} – {r['hi']:.2g}; the paper's value lies {r['side']} the range ({link})"
+                     + ("; reached by: " + ", ".join(r["reached by"]) if r["reached by"] else ""))
+        rows.append({"item": item, "paper": _g(r["paper"]), "companion": companion,
+                     "verdict": REPRODUCED if r["side"] == "inside" else DIFFERS})
     mlp_n = next(r for r in res["mlp"] if r.data == "normalized" and r.seed == 0).model
     rows.append({"item": "MLP curve, Section 4.2", "paper": "rapid fall over the first 10 epochs, then mild slope",
                  "companion": f"MSE falls {mlp_n.loss_curve_[0] / mlp_n.loss_curve_[10]:.3g}× in 10 epochs, "
@@ -185,11 +199,10 @@ def _network_rows(res: dict) -> list[dict]:
                               + ", ".join(str(_kink(r.model.loss_curve_, 20)) for r in res["mlp"] if r.data == "normalized")
                               + "; each where μ drops by a decade: run-dependent, not a property of the method",
                  "verdict": DIFFERS})
-    default = curves[curves.variant == "toolbox"]
-    repeats = default.groupby(["data", "seed"])["repeat picks"].max()
+    fewest, most = _toolbox_repeats(res)
     rows.append({"item": "RBF plateau, Sections 4.2–4.3", "paper": "no change after 14 neurons (real data); "
                  f"nothing gained beyond {RBF['max_neurons']} (normalized)",
-                 "companion": f"as the toolbox runs it, newrb spends {int(repeats.min())}–{int(repeats.max())} of "
+                 "companion": f"as the toolbox runs it, newrb spends {fewest}–{most} of "
                               f"{RBF['max_neurons']} neurons on repeated inputs of the dwelling trajectory and its MSE "
                               "stays flat while it does; restricted to distinct inputs, or with a stable selection, it "
                               "keeps improving (chapter 4): the plateau is an artefact of repeated rows, not "
