@@ -197,7 +197,8 @@ def rbf_range_table(curves: pd.DataFrame, at=(RBF["neurons_at_mse_real"], RBF["m
 
 def rbf_range_verdicts(table: pd.DataFrame) -> pd.DataFrame:
     """Per data kind and neuron count: the range over all variants and seeds, whether the
-    paper's MSE lies inside it, and which variants reach it (their best seed at or below it)."""
+    paper's MSE lies inside it (and on which side otherwise), and which variants reach it
+    (their best seed at or below it)."""
     table = check_dataframe(table, "table", ("data", "neurons", "variant", "paper MSE", "min", "max"))
     rows = []
     for (data, n), grp in table.groupby(["data", "neurons"], sort=False):
@@ -205,6 +206,7 @@ def rbf_range_verdicts(table: pd.DataFrame) -> pd.DataFrame:
         lo, hi = float(grp["min"].min()), float(grp["max"].max())
         rows.append({"data": data, "neurons": int(n), "paper MSE": paper, "min": lo, "max": hi,
                      "paper inside": bool(lo <= paper <= hi),
+                     "paper lies": "inside" if lo <= paper <= hi else ("below" if paper < lo else "above"),
                      "reached by": ", ".join(grp.loc[grp["min"] <= paper, "variant"]) or "none"})
     return pd.DataFrame(rows)
 

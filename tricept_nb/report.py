@@ -157,13 +157,14 @@ def _network_ranges(res: dict) -> list[dict]:
         out.append({"network": "MLP", "data": data, "neurons": None, "paper": MLP[key],
                     "lo": float(np.min(tests)), "hi": float(np.max(tests)), "reached by": [], "variants": 2})
     ranges = ex.rbf_range_table(ex.rbf_curves(res["rbf_variants"]))
-    for data, key, n in (("normalized", "mse_normalized", RBF["max_neurons"]),
-                         ("real", "mse_real", RBF["neurons_at_mse_real"])):
-        sub = ranges[(ranges.data == data) & (ranges.neurons == n)]
-        out.append({"network": "RBF", "data": data, "neurons": n, "paper": RBF[key],
-                    "lo": float(sub["min"].min()), "hi": float(sub["max"].max()),
-                    "reached by": sub.loc[sub["min"] <= RBF[key], "variant"].tolist(), "variants": len(sub)})
-    for r in out:
+    verdicts = ex.rbf_range_verdicts(ranges)
+    for data, n in (("normalized", RBF["max_neurons"]), ("real", RBF["neurons_at_mse_real"])):
+        v = verdicts[(verdicts.data == data) & (verdicts.neurons == n)].iloc[0]
+        out.append({"network": "RBF", "data": data, "neurons": n, "paper": float(v["paper MSE"]),
+                    "lo": float(v["min"]), "hi": float(v["max"]),
+                    "reached by": [] if v["reached by"] == "none" else v["reached by"].split(", "),
+                    "variants": int(((ranges.data == data) & (ranges.neurons == n)).sum()), "side": v["paper lies"]})
+    for r in out[:2]:  # the MLP rows; the RBF rows carry the side rbf_range_verdicts gives
         r["side"] = "inside" if r["lo"] <= r["paper"] <= r["hi"] else ("below" if r["paper"] < r["lo"] else "above")
     return out
 
