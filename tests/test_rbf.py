@@ -105,6 +105,42 @@ def test_repeated_rows_matter_to_the_toolbox_as_transcribed():
     assert m.loss_curve_[0] == pytest.approx(ref["mse"][0], rel=1e-10)
 
 
+def test_deflation_rounds_the_product_before_subtracting():
+    # MATLAB's ``P - wj * a``: the product is rounded, then subtracted. A copy of the picked
+    # column then deflates to rounding noise, not (as a fused multiply-add gives) to an exact
+    # multiple of the picked column, whose score would equal the pick's and win again.
+    from tricept_nb.rbf import _deflate
+
+    rng = np.random.default_rng(3)
+    p = np.asfortranarray(rng.uniform(0.1, 1.0, (300, 6)))
+    p[:, 4] = p[:, 1]
+    w = p[:, 1].copy()
+    t = rng.normal(size=(300, 2))
+    literal = p - np.outer(w, (w @ p) / (w @ w))
+    _deflate(p, w, np.ones(300), t)
+    assert_allclose(p, literal, rtol=0, atol=1e-15)
+    copy = p[:, 4]
+    assert np.any(copy != 0)
+    cosine = abs(copy @ w) / np.sqrt((copy @ copy) * (w @ w))
+    assert cosine < 0.99
+
+
+def test_keeps_improving_on_the_papers_dwelling_data():
+    # The paper's real data (spread 200): 1 687 distinct inputs among 4 095 training rows.
+    # The toolbox algorithm keeps lowering the training MSE past neuron 6 and picks few repeats.
+    from tricept_nb.data import make_dataset
+    from tricept_nb.experiments import make_split
+    from tricept_nb.geometry import TriceptGeometry
+    from tricept_nb.paper import N_SAMPLES
+
+    split = make_split(make_dataset(TriceptGeometry.paper_fit(), N_SAMPLES), normalized=False, seed=1)
+    m = NewRBRegressor(spread=200.0, max_neurons=20).fit(split.x_train, split.y_train)
+    assert m.n_iter_ == 20 and m.stop_reason_ == "max_neurons"
+    assert m.loss_curve_[13] < 0.01 * m.loss_curve_[5]
+    assert m.loss_curve_[-1] < m.loss_curve_[13]
+    assert m.repeat_picks_ <= 6
+
+
 def test_stable_selection_refuses_dependent_candidates():
     # Ten distinct inputs and a huge spread: every column ≈ 1, the design is near-dependent.
     x = np.linspace(0.0, 1.0, 10)[:, np.newaxis]

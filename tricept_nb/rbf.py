@@ -311,12 +311,16 @@ def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
     n = p.shape[1]
     pp = np.empty(n)
     pd_ = np.empty((n, t_sum.shape[1]))
+    product = np.empty((p.shape[0], min(_BLOCK, n)), order="F")
     for lo in range(0, n, _BLOCK):
         block = p[:, lo:lo + _BLOCK]
         a = (wm @ block) / ww
-        out = scipy.linalg.blas.dger(-1.0, w, a, a=block, overwrite_a=True)
-        if out is not block:  # not updated in place (never for a Fortran-ordered P)
-            block[...] = out
+        # MATLAB's ``P - wj * a`` forms the product, rounded, then subtracts. A fused
+        # multiply-add (BLAS dger) rounds once instead: a copy of the picked column then
+        # deflates to an exact multiple of it, keeps its score and is picked again and again.
+        wa = product[:, :block.shape[1]]
+        np.multiply(w[:, np.newaxis], a[np.newaxis, :], out=wa)
+        np.subtract(block, wa, out=block)
         pp[lo:lo + _BLOCK], pd_[lo:lo + _BLOCK] = _column_stats(block, weight, t_sum)
     return pp, pd_
 
