@@ -54,6 +54,29 @@ def test_variant_ranges_and_verdicts():
     assert verdict["reached by"] == "toolbox, stable selection"
 
 
+def test_plateau_counts_the_seeds_on_which_the_mse_stays():
+    # Toolbox: flat after 14 neurons on seed 0 (repeats picked), 1/n on seed 1; the stable
+    # selection keeps falling on both seeds, and one of its runs stopped at 17 neurons.
+    rows = []
+    for variant in ("stable selection", "toolbox"):
+        for seed in (0, 1):
+            for n in range(1, 21):
+                flat = variant == "toolbox" and seed == 0 and n > 14
+                if variant == "stable selection" and seed == 1 and n > 17:
+                    continue
+                rows.append({"variant": variant, "data": "real", "seed": seed, "neurons": n,
+                             "train MSE": 1.0 / min(n, 14) if flat else 1.0 / n,
+                             "repeat picks": n - 14 if flat else 0})
+    table = ex.rbf_plateau(pd.DataFrame(rows), after=14, until=20)
+    assert table["variant"].tolist() == ["toolbox", "stable selection"]  # RBF_VARIANTS' order
+    tb, st = table.iloc[0], table.iloc[1]
+    assert tb["flat seeds"] == 1 and tb["seeds"] == 2 and tb["repeat picks between (max)"] == 6
+    assert tb["max"] == 1.0 and tb["min"] == pytest.approx(14 / 20)
+    assert st["flat seeds"] == 0 and st["min"] == pytest.approx(14 / 20) and st["max"] == pytest.approx(14 / 17)
+    with pytest.raises(ValueError, match="until=14 must be greater than after=14"):
+        ex.rbf_plateau(pd.DataFrame(rows), after=14, until=14)
+
+
 def test_variant_runs_name_their_variant(small_df):
     runs = ex.rbf_variant_runs(small_df, [0], neurons=4)
     names = {r.network for r in runs}

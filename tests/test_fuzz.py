@@ -516,6 +516,11 @@ def build_cases() -> list[Case]:
               {"runs": "results"}),
         _case("experiments.rbf_range_table", lambda curves, at: _m("experiments").rbf_range_table(curves, at),
               {"curves": None, "at": (14, 20)}, {"curves": "df"}),
+        _case("experiments.rbf_plateau", lambda curves, after, until: _m("experiments").rbf_plateau(
+                  curves, after, until), {"curves": pd.DataFrame(
+                  [{"variant": "toolbox", "data": "real", "seed": 0, "neurons": n, "train MSE": 1.0 / n,
+                    "repeat picks": 0} for n in range(1, 21)]), "after": 14, "until": 20},
+              {"curves": "df", "after": "count", "until": "count"}),
         _case("experiments.performance_curves", lambda df, results, data: _m("experiments").performance_curves(
                   df, results, data), {"df": df, "results": None, "data": "normalized"},
               {"df": "df", "results": "results"}),

@@ -21,7 +21,29 @@ def test_fast_network_paths_match_predict():
     poses = speed.random_workspace_poses(20, seed=3)
     f_mlp, f_rbf = speed.mlp_single(mlp), speed.rbf_single(rbf)
     assert_allclose([f_mlp(p) for p in poses], mlp.predict(poses), rtol=1e-10, atol=1e-9)
-    assert_allclose([f_rbf(p) for p in poses], rbf.predict(poses), rtol=1e-10, atol=1e-9)
+    # The RBF's weights cancel: two summation orders agree only to the rounding bound.
+    bound = speed._rbf_rounding_bound(f_rbf, poses)
+    assert np.all(np.abs(np.array([f_rbf(p) for p in poses]) - rbf.predict(poses)) <= bound + 1e-9)
+
+
+def test_rbf_rounding_bound_holds_and_is_not_vacuous():
+    # Against the output summed exactly (math.fsum of the same products): within half the
+    # bound (one summation order's share); and the bound is within a few hundred ulps of Σ|terms|.
+    import math
+
+    _, rbf = speed.trained_pair(TriceptGeometry.preset("machine_size"))
+    f_rbf = speed.rbf_single(rbf)
+    cells = dict(zip(f_rbf.__code__.co_freevars, (c.cell_contents for c in f_rbf.__closure__), strict=True))
+    poses = speed.random_workspace_poses(50, seed=4)
+    bound = speed._rbf_rounding_bound(f_rbf, poses)
+    for pose, b in zip(poses, bound, strict=True):
+        act = np.exp(-((cells["centres"] - pose) ** 2) @ cells["weight"])
+        exact = [math.fsum([*(act * cells["coef"][:, k]), cells["bias"][k]]) for k in range(3)]
+        assert np.all(np.abs(f_rbf(pose) - exact) <= b / 2)
+        terms = np.abs(act) @ np.abs(cells["coef"]) + np.abs(cells["bias"])
+        assert np.all(b < 200 * np.finfo(float).eps * terms)
+    # The weights do cancel: Σ|terms| is far larger than the outputs.
+    assert np.max(np.abs(act) @ np.abs(cells["coef"])) > 1e3 * np.max(np.abs(exact))
 
 
 def test_speed_table_shape_and_errors():

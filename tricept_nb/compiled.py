@@ -29,7 +29,7 @@ except ImportError as err:  # pragma: no cover - numba is an optional extra of t
 from .bench import best_time
 from .geometry import PRESETS, TriceptGeometry
 from .kinematics import inverse_kinematics
-from .speed import ScaledModel, mlp_single, random_workspace_poses, rbf_single, trained_pair
+from .speed import ScaledModel, _rbf_rounding_bound, mlp_single, random_workspace_poses, rbf_single, trained_pair
 from .validation import check_choice, check_count, check_geometry, check_seed
 
 __all__ = ["compiled_closed_form", "compiled_mlp", "compiled_rbf", "compiled_speed_table", "compiled_speed_report"]
@@ -93,6 +93,11 @@ def _rbf_one(pose, centres, weight, coef, bias, out):
 def _rbf_many(poses, centres, weight, coef, bias, out):
     for n in range(poses.shape[0]):
         _rbf_one(poses[n], centres, weight, coef, bias, out[n])
+
+
+def _rounding_bound(kind: str, subject, poses: np.ndarray) -> np.ndarray | float:
+    # How far two summation orders of the same network may differ (see speed.py).
+    return _rbf_rounding_bound(rbf_single(subject), poses) if kind == "RBF" else 0.0
 
 
 def _free_variables(func, names) -> tuple:
@@ -212,8 +217,10 @@ def compiled_speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: Scale
         out = np.empty(3)
         one(poses[0], *args, out)
         many(poses, *args, pred)  # compiles (or loads) both kernels before timing
+        n_ref = len(reference[:100])
+        atol = 1e-6 + _rounding_bound(kind, subject, poses[:n_ref])
         if not (np.allclose(out, pred[0], rtol=1e-12, atol=1e-9)
-                and np.allclose(pred[: len(reference[:100])], reference[:100], rtol=1e-9, atol=1e-6)):
+                and np.all(np.abs(pred[:n_ref] - reference[:100]) <= atol + 1e-9 * np.abs(reference[:100]))):
             raise RuntimeError(f"the compiled {name} disagrees with its Python form")
         t_batch, _ = best_time(lambda many=many, args=args, pred=pred: many(poses, *args, pred), repeat)
         t_single, _ = best_time(lambda one=one, args=args, out=out: [one(p, *args, out) for p in poses[:n_single]],

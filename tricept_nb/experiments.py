@@ -36,7 +36,7 @@ from .validation import (
 from .verdicts import claim_verdict
 
 __all__ = ["Split", "make_split", "RunResult", "run_mlp", "run_rbf", "run_seeds", "seed_summary",
-           "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table", "performance_curves",
+           "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table", "rbf_plateau", "performance_curves",
            "input_repeats", "rbf_range_verdicts",
            "comparison_table", "error_fractions", "fractions_table", "SECTION_4_4_CLAIMS"]
 
@@ -209,6 +209,42 @@ def rbf_range_verdicts(table: pd.DataFrame) -> pd.DataFrame:
                      "paper lies": "inside" if lo <= paper <= hi else ("below" if paper < lo else "above"),
                      "reached by": ", ".join(grp.loc[grp["min"] <= paper, "variant"]) or "none"})
     return pd.DataFrame(rows)
+
+
+#: A run counts as flat between two neuron counts when its MSE falls by less than this share.
+FLAT_SHARE = 0.1
+
+
+def rbf_plateau(curves: pd.DataFrame, after: int = RBF["neurons_at_mse_real"],
+                until: int = RBF["max_neurons"]) -> pd.DataFrame:
+    """Whether adding neurons ``after`` → ``until`` changes the training MSE (the paper: "no
+    change" after 14 on real data), per data kind and variant: the ratio MSE(until)/MSE(after)
+    over the seeds (``median``, ``min``, ``max``; 1 is no change), the seeds on which the MSE
+    falls by less than :data:`FLAT_SHARE` (``flat seeds``), the seeds, and the repeat picks
+    made between the two counts (most over the seeds). A run that stopped early keeps its
+    last MSE."""
+    curves = check_dataframe(curves, "curves", ("variant", "data", "seed", "neurons", "train MSE", "repeat picks"))
+    after = check_count(after, "after")
+    until = check_count(until, "until")
+    if not until > after:
+        raise ValueError(f"until={until} must be greater than after={after}")
+    rows = []
+    for (data, variant), grp in curves.groupby(["data", "variant"], sort=False):
+        ratios, picks = [], []
+        for _, run in grp.groupby("seed"):
+            run = run.sort_values("neurons")
+            at = [run[run.neurons <= n].iloc[-1] for n in (after, until)]
+            ratios.append(float(at[1]["train MSE"] / at[0]["train MSE"]))
+            picks.append(int(at[1]["repeat picks"] - at[0]["repeat picks"]))
+        ratios = np.array(ratios)
+        rows.append({"data": data, "variant": variant, "median": float(np.median(ratios)),
+                     "min": float(ratios.min()), "max": float(ratios.max()),
+                     "flat seeds": int(np.sum(ratios > 1 - FLAT_SHARE)), "seeds": len(ratios),
+                     "repeat picks between (max)": max(picks)})
+    order = {v: i for i, v in enumerate(RBF_VARIANTS)}
+    out = pd.DataFrame(rows)
+    return out.sort_values(["data", "variant"], key=lambda c: c.map(order) if c.name == "variant" else c,
+                           kind="stable", ignore_index=True)
 
 
 def performance_curves(df: pd.DataFrame, results: list[RunResult], data: str) -> dict:

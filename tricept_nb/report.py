@@ -200,15 +200,17 @@ def _network_rows(res: dict) -> list[dict]:
                               + ", ".join(str(_kink(r.model.loss_curve_, 20)) for r in res["mlp"] if r.data == "normalized")
                               + "; each where μ drops by a decade: run-dependent, not a property of the method",
                  "verdict": DIFFERS})
-    fewest, most = _toolbox_repeats(res)
-    rows.append({"item": "RBF plateau, Sections 4.2–4.3", "paper": "no change after 14 neurons (real data); "
-                 f"nothing gained beyond {RBF['max_neurons']} (normalized)",
-                 "companion": f"as the toolbox runs it, newrb spends {fewest}–{most} of "
-                              f"{RBF['max_neurons']} neurons on repeated inputs of the dwelling trajectory and its MSE "
-                              "stays flat while it does; restricted to distinct inputs, or with a stable selection, it "
-                              "keeps improving (chapter 4): the plateau is an artefact of repeated rows, not "
-                              "convergence",
-                 "verdict": REPRODUCED})
+    plateau = ex.rbf_plateau(ex.rbf_curves(res["rbf_variants"]))
+    real = plateau[plateau.data == "real"].set_index("variant")
+    tb, st = real.loc["toolbox"], real.loc["stable selection"]
+    n_after, n_until = RBF["neurons_at_mse_real"], RBF["max_neurons"]
+    rows.append({"item": "RBF plateau, Section 4.3", "paper": f"no change after {n_after} neurons (real data)",
+                 "companion": f"MSE({n_until})/MSE({n_after}) as the toolbox runs it: {tb['min']:.2g} – {tb['max']:.2g} "
+                              f"over {tb['seeds']} seeds, flat (less than {ex.FLAT_SHARE:.0%} lower) on "
+                              f"{tb['flat seeds']} of them, with up to {tb['repeat picks between (max)']} repeat picks "
+                              f"in between; with the stable selection {st['min']:.2g} – {st['max']:.2g} "
+                              "(chapter 4, What the numerics decide)",
+                 "verdict": claim_verdict(bool(tb["flat seeds"] == tb["seeds"]))})
     for r in ex.fractions_table(res["mlp"] + res["rbf"]).itertuples(index=False):
         rows.append({"item": f"Section 4.4, {r.network} {r.data}, {r.paper}", "paper": r.paper,
                      "companion": f"share below the level: {r[3]:.3f} (range {r.range})",

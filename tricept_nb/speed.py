@@ -172,6 +172,20 @@ def rbf_single(scaled: ScaledModel):
     return evaluate
 
 
+def _rbf_rounding_bound(rbf_fast, poses: np.ndarray) -> np.ndarray:
+    # Two summation orders of the RBF's output Σ_j act_j·coef_j + bias differ by at most
+    # 2·γ_n·(Σ_j |act_j·coef_j| + |bias|) (n terms, γ_n = n·eps/(1 − n·eps)), per pose and
+    # output. The toolbox's basic solution can give large coefficients of opposite signs,
+    # whose cancellation leaves fewer digits than the outputs' size suggests.
+    cells = dict(zip(rbf_fast.__code__.co_freevars, (c.cell_contents for c in rbf_fast.__closure__), strict=True))
+    centres, weight, coef, bias = (cells[k] for k in ("centres", "weight", "coef", "bias"))
+    poses = np.atleast_2d(poses)
+    act = np.exp(-((poses[:, np.newaxis, :] - centres[np.newaxis]) ** 2) @ weight)
+    n = len(centres) + 1
+    gamma = n * np.finfo(float).eps / (1 - n * np.finfo(float).eps)
+    return 2 * gamma * (act @ np.abs(coef) + np.abs(bias))
+
+
 def random_workspace_poses(n: int, seed: int = 0) -> np.ndarray:
     """``n`` poses drawn uniformly from the paper's workspace box."""
     n = check_count(n, "n")
@@ -223,7 +237,8 @@ def speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *
     }
     p0 = singles[0]
     assert np.allclose(mlp_fast(p0), mlp.predict(p0[np.newaxis])[0], rtol=1e-9, atol=1e-9)
-    assert np.allclose(rbf_fast(p0), rbf.predict(p0[np.newaxis])[0], rtol=1e-9, atol=1e-9)
+    assert np.all(np.abs(rbf_fast(p0) - rbf.predict(p0[np.newaxis])[0])
+                  <= 1e-9 + 1e-9 * np.abs(rbf_fast(p0)) + _rbf_rounding_bound(rbf_fast, p0)[0])
     base_single, (base_batch, _) = rows["closed form (10)-(12)"]
     out = []
     for name, (single, (batch, pred)) in rows.items():
