@@ -14,8 +14,10 @@ export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# RERUN=1: execute every notebook, build the book and run every check, whatever ran before.
+export RERUN
 
-.PHONY: install test unit notebooks nbval book book-render book-checks browser-check figures bench readme lint lab clean FORCE
+.PHONY: install test test-unit test-book test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -31,14 +33,16 @@ unit: install
 	$(BIN)/python -m pytest tests
 
 # Re-execute every notebook with papermill into build/notebooks, regenerating build/figures.
-# Always re-run (FORCE): the point is to prove that nothing drifted. Two at a time.
+# Two at a time. A notebook whose inputs (itself, the package, the pinned environment, the
+# figures its last run wrote) are those of its last successful run is not executed again
+# (tricept_nb.run --skip-unchanged); RERUN=1 executes every one.
 notebooks: install
 	@mkdir -p $(BUILD)/notebooks
 	@$(MAKE) --no-print-directory -j2 $(EXECUTED)
 
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
 	@echo "run $< -> $@"
-	@$(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 \
+	@$(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
 
 FORCE:
@@ -57,29 +61,53 @@ nbval-%: FORCE
 	@$(BIN)/python -m pytest -p no:cacheprovider --nbval notebooks/$*.ipynb --nbval-sanitize-with notebooks/sanitize.cfg \
 	  -q --no-header 2>&1 | sed "s|^|$*: |"; test $${PIPESTATUS[0]} -eq 0
 
-# Render the executed notebooks from build/notebooks (run `make notebooks` first).
+# Render the executed notebooks from build/notebooks (run `make notebooks` first). The book is
+# built from scratch, unless its last build succeeded from the same sources: every file under
+# book/ (the executed chapters copied in), the package (autodoc), the environment and the flags.
+BOOK_STAMP := book/_build/.sources.sha256
 book-render: install
 	@test -n "$$(ls $(BUILD)/notebooks/*.ipynb 2>/dev/null)" || { echo "no executed notebooks: run make notebooks"; exit 1; }
 	@rm -rf book/chapters && mkdir -p book/chapters
 	cp $(EXECUTED) book/chapters/
-	$(BIN)/jupyter-book build book $(JB_FLAGS)
+	@key=$$({ echo "$(JB_FLAGS)"; find book tricept_nb -path book/_build -prune -o -name __pycache__ -prune \
+	    -o -type f -print | LC_ALL=C sort | xargs sha256sum; sha256sum environment.txt pyproject.toml; } | sha256sum); \
+	if [ -z "$(RERUN)" ] && [ "$$(cat $(BOOK_STAMP) 2>/dev/null)" = "$$key" ]; then \
+	  echo "book: built from the same sources before, not built again (RERUN=1 rebuilds)"; \
+	else rm -rf book/_build && $(BIN)/jupyter-book build book $(JB_FLAGS) && echo "$$key" > $(BOOK_STAMP); fi
 
 book: notebooks
 	@$(MAKE) --no-print-directory book-render JB_FLAGS=--quiet
 	@echo "The book is at $(CURDIR)/book/_build/html/index.html"
 
-# The unit tests, the notebooks' re-execution and nbval are independent: run side by side.
-# The notebooks run once (make notebooks); their outputs are compared with the committed ones
-# as nbval compares them (tests/outputs_check.py), without executing them a second time.
+# make test: the unit tests beside the chain notebooks -> their outputs -> README -> book ->
+# its checks (they share nothing). Each check runs once per set of inputs, as a build system
+# caches test results (tests/once.py: the working tree, the build outputs it reads, the
+# environment): a check whose inputs have not changed since it passed says so and is not run
+# again, nor is an unchanged notebook executed or an unchanged book built. RERUN=1 runs all.
+# The notebooks run once; their outputs are compared with the committed ones as nbval compares
+# them (tests/outputs_check.py), without executing them a second time.
+ONCE = $(BIN)/python tests/once.py
 test: install
-	@$(MAKE) --no-print-directory -j2 unit notebooks
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
-	$(BIN)/python -m tricept_nb.readme --check
-	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
-	@$(MAKE) --no-print-directory -j2 book-checks browser-check
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
+	@$(MAKE) --no-print-directory -j2 test-unit test-book
 	@echo "make test: all checks passed"
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
+
+test-unit: install
+	@$(ONCE) unit -- $(BIN)/python -m pytest tests
+
+test-book: notebooks
+	@$(ONCE) outputs --input $(BUILD)/notebooks -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
+	$(BIN)/python -m tricept_nb.readme --check
+	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
+	@$(MAKE) --no-print-directory -j2 test-book-checks test-browser-check
+	@$(if $(CHROMIUM),$(ONCE) lab --stat $(CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
+
+test-book-checks: install
+	@$(ONCE) book-checks --input book/_build/html -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
+
+test-browser-check: install
+	@$(if $(CHROMIUM),CHROMIUM="$(CHROMIUM)" $(ONCE) browser --input book/_build/html --stat $(CHROMIUM) -- \
+	  $(BIN)/python -m pytest -q -p no:cacheprovider tests/browser_check.py,$(MAKE) --no-print-directory browser-check)
 
 # The built book's HTML (tests/book_checks.py), beside the browser check below.
 book-checks: install

@@ -52,9 +52,12 @@ def _flatten(outputs, patterns) -> dict:
             s = re.sub(regex, replace, s)
         return s
 
+    streams = defaultdict(str)
     for o in outputs:
         if o["output_type"] == "stream":
-            out[o["name"]].append(clean(_text(o["text"])))
+            # The kernel may send one print's text in one message or in several (timing):
+            # the text of each stream is compared whole, as nbval coalesces streams.
+            streams[o["name"]] += _text(o["text"])
             continue
         for key, value in o.items():
             if key == "data":
@@ -63,6 +66,8 @@ def _flatten(outputs, patterns) -> dict:
                         out[mime].append(clean(_text(v) if isinstance(v, (list, str)) else json.dumps(v, sort_keys=True)))
             elif key not in SKIPPED_KEYS:
                 out[key].append(clean(json.dumps(value, sort_keys=True) if not isinstance(value, str) else value))
+    for name, text in streams.items():
+        out[name].append(clean(text))
     return dict(out)
 
 

@@ -1,3 +1,5 @@
+import json
+
 import nbformat
 import pytest
 
@@ -141,3 +143,36 @@ def test_cli_stops_a_cell_that_runs_too_long(checking_notebook, tmp_path, capsys
     assert main([str(checking_notebook), str(tmp_path / "o.ipynb"), "-p", "nap", "60", "--timeout", "3"]) == 1
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.strip().count("\n") == 0
+
+
+def test_cli_skips_a_run_from_the_same_inputs(tiny_notebook, tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("TRICEPT_BUILD", str(tmp_path / "build"))
+    out = tmp_path / "o.ipynb"
+    args = [str(tiny_notebook), str(out), "-p", "seed", "3", "--skip-unchanged"]
+    assert main(args) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    stamp = tmp_path / "o.ipynb.inputs.json"
+    assert stamp.exists()
+    assert main(args) == 0
+    assert "unchanged: " in capsys.readouterr().out
+    # Another parameter value, an edited notebook, or a file the run wrote gone: executed again.
+    assert main(args[:4] + ["4", "--skip-unchanged"]) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    assert main(args) == 0
+    capsys.readouterr()
+    nb = nbformat.read(tiny_notebook, 4)
+    nb.cells[1].source = "print(seed + 1)"
+    nbformat.write(nb, tiny_notebook)
+    assert main(args) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    record = json.loads(stamp.read_text())
+    record["wrote"] = {str(tmp_path / "build" / "figures" / "gone.png"): "0" * 64}
+    stamp.write_text(json.dumps(record))
+    assert main(args) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    # A failed run leaves no stamp behind.
+    nb.cells[1].source = "raise RuntimeError('no')"
+    nbformat.write(nb, tiny_notebook)
+    assert main(args) == 1
+    assert not stamp.exists()
+    assert main([str(tmp_path / "missing.ipynb"), str(out), "--skip-unchanged"]) == 2

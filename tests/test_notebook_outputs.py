@@ -35,3 +35,13 @@ def test_ignored_cells_sanitizers_and_sources(tmp_path):
     assert differences(a, b, sanitizers()) == []
     c = _nb(tmp_path / "c.ipynb", [_cell("t()", []), _cell("other", [])])
     assert any("source differs" in f for f in differences(a, c))
+
+
+def test_a_stream_split_over_messages_is_compared_whole(tmp_path):
+    stream = lambda *texts: [{"output_type": "stream", "name": "stdout", "text": t} for t in texts]  # noqa: E731
+    whole = _nb(tmp_path / "a.ipynb", [_cell("print(x)", stream("a 1\nb 2\n"))])
+    split = _nb(tmp_path / "b.ipynb", [_cell("print(x)", stream("a 1\n", "b 2\n"))])
+    other = _nb(tmp_path / "c.ipynb", [_cell("print(x)", stream("a 1\n", "b 3\n"))])
+    assert differences(whole, split) == []
+    (found,) = differences(whole, other)
+    assert "b 3" in found

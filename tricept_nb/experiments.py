@@ -220,7 +220,7 @@ def rbf_plateau(curves: pd.DataFrame, after: int = RBF["neurons_at_mse_real"],
     """Whether adding neurons ``after`` → ``until`` changes the training MSE (the paper: "no
     change" after 14 on real data), per data kind and variant: the ratio MSE(until)/MSE(after)
     over the seeds (``median``, ``min``, ``max``; 1 is no change), the seeds on which the MSE
-    falls by less than :data:`FLAT_SHARE` (``flat seeds``), the seeds, and the repeat picks
+    falls by less than ``FLAT_SHARE`` of it (``flat seeds``), the seeds, and the repeat picks
     made between the two counts (most over the seeds). A run that stopped early keeps its
     last MSE."""
     curves = check_dataframe(curves, "curves", ("variant", "data", "seed", "neurons", "train MSE", "repeat picks"))
