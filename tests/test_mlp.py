@@ -204,3 +204,22 @@ def test_bad_parameters(kwargs, match):
 def test_predict_before_fit():
     with pytest.raises(NotFittedError):
         LMRegressor().predict(np.zeros((2, 3)))
+
+
+def test_dense_summation_orders_are_the_same_normal_equations():
+    # The dense form's rounding spread (bench.lm_vs_dense) takes the same sums in other orders:
+    # each gives JᵀJ and Jᵀe equal to the matrix product's to rounding, not another system.
+    from tricept_nb import bench
+
+    x, y = _small_problem()
+    m = bench._DenseLM(hidden_layer_size=4, max_epochs=0, random_state=2).fit(x, y)
+    xt = np.hstack([x, np.ones((len(x), 1))])
+    _, jj, je = m._system(m._w, xt, y, m._layout(3))
+    for order in bench._ORDERS:
+        m.summation = order
+        _, jj_o, je_o = m._system(m._w, xt, y, m._layout(3))
+        assert_allclose(jj_o, jj, rtol=1e-12, atol=1e-13 * np.abs(jj).max())
+        assert_allclose(je_o, je, rtol=1e-12, atol=1e-13 * np.abs(je).max())
+    r = bench.lm_vs_dense(x, y, epochs=30, hidden=4, repeat=1)
+    assert set(r["dense_spread_by"]) == set(bench._ORDERS)
+    assert r["dense_spread"] == max(r["dense_spread_by"].values()) < 1e-6

@@ -87,6 +87,32 @@ def _check_xy(x, y, **counts) -> tuple[np.ndarray, np.ndarray]:
 class _DenseLM(LMRegressor):
     # The same estimator forming the dense (n·s) × n_par Jacobian and JᵀJ by a matrix product.
     _dense_jacobian = True
+    #: The order of the sums over the Jacobian's rows: "blas" (one matrix product), "reversed"
+    #: (the rows in reverse), "halves" (two products added), "einsum" (numpy's own loops).
+    summation = "blas"
+
+    def _system(self, w, xt, tt, layout):
+        if self.summation == "blas":
+            return super()._system(w, xt, tt, layout)
+        err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt)
+        e = err.ravel()
+        if self.summation == "reversed":
+            jac, e = jac[::-1], e[::-1]
+        elif self.summation == "halves":
+            k = len(jac) // 2
+            return err, jac[:k].T @ jac[:k] + jac[k:].T @ jac[k:], jac[:k].T @ e[:k] + jac[k:].T @ e[k:]
+        elif self.summation == "einsum":
+            return err, np.einsum("ni,nj->ij", jac, jac), np.einsum("ni,n->i", jac, e)
+        return err, jac.T @ jac, jac.T @ e
+
+
+#: The other summation orders of the dense form, for its own rounding spread.
+_ORDERS = ("reversed", "halves", "einsum")
+
+
+def _curve_diff(a: np.ndarray, b: np.ndarray) -> float:
+    n = min(len(a), len(b))
+    return float(np.max(np.abs(a[:n] / b[:n] - 1)))
 
 
 def lm_vs_dense(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int = 5, seed: int = 0,
@@ -95,7 +121,10 @@ def lm_vs_dense(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     estimator forming the dense Jacobian, same data, start and validation split.
 
     ``curve_rel_diff`` is the largest relative difference of the per-epoch training MSE;
-    ``same_mu`` whether μ took the same value at every epoch.
+    ``same_mu`` whether μ took the same value at every epoch. ``dense_spread`` is what rounding
+    alone gives: the largest such difference between the dense form and itself with its sums
+    over the Jacobian's rows taken in another order (rows reversed, two halves, numpy's einsum;
+    each in ``dense_spread_by``), from the same start.
     """
     x, y = _check_xy(x, y, epochs=(epochs, 1, 10**6), hidden=(hidden, 1, 10**4), seed=(seed, 0, 2**63 - 1),
                      repeat=(repeat, 1, _MAX_REPEAT))
@@ -104,11 +133,17 @@ def lm_vs_dense(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     t_ours, ours = best_time(lambda: LMRegressor(**kwargs).fit(x, y), repeat)
     t_dense, dense = best_time(lambda: _DenseLM(**kwargs).fit(x, y), repeat)
     n = min(len(ours.loss_curve_), len(dense.loss_curve_))
+    spread = {}
+    for order in _ORDERS:
+        other = _DenseLM(**kwargs)
+        other.summation = order
+        spread[order] = _curve_diff(other.fit(x, y).loss_curve_, dense.loss_curve_)
     return {
         "ours_s": t_ours, "dense_s": t_dense, "ratio_dense_over_ours": t_dense / t_ours,
         "epochs": int(ours.n_iter_), "dense_epochs": int(dense.n_iter_),
-        "curve_rel_diff": float(np.max(np.abs(ours.loss_curve_[:n] / dense.loss_curve_[:n] - 1))),
+        "curve_rel_diff": _curve_diff(ours.loss_curve_, dense.loss_curve_),
         "same_mu": bool(np.array_equal(ours.mu_curve_[:n], dense.mu_curve_[:n])),
+        "dense_spread": max(spread.values()), "dense_spread_by": spread,
     }
 
 
