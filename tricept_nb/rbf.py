@@ -294,7 +294,7 @@ class NewRBRegressor(MultiOutputRegressor):
             yield self._output(a[:, :k] @ coef + intercept)
 
 
-_BLOCK = 128  # candidate columns per pass: a block of P stays in cache between the steps
+_BLOCK = 32  # candidate columns per pass: a block of P stays in cache between the steps
 
 
 def _column_stats(p: np.ndarray, weight: np.ndarray, t_sum: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -321,6 +321,8 @@ def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
         wa = product[:, :block.shape[1]]
         np.multiply(w[:, np.newaxis], a[np.newaxis, :], out=wa)
         np.subtract(block, wa, out=block)
-        pp[lo:lo + _BLOCK], pd_[lo:lo + _BLOCK] = _column_stats(block, weight, t_sum)
+        # _column_stats of the block, with its squares in the product's buffer.
+        pp[lo:lo + _BLOCK] = np.multiply(block, block, out=wa).T @ weight
+        pd_[lo:lo + _BLOCK] = block.T @ t_sum
     return pp, pd_
 
