@@ -204,10 +204,11 @@ class LMRegressor(MultiOutputRegressor):
         hidden, dhidden = _activate(xn @ w1.T + b1, self.activation)
         return hidden, dhidden, hidden @ w2.T + b2
 
-    def _errors_and_jacobian(self, w, xn, tn, need_jacobian=True):
+    def _errors_and_jacobian(self, w, xn, tn, need_jacobian=True, forward=None):
         # The errors (n, s) in target units and their dense Jacobian (n·s, n_par): the plain
         # construction, kept as the baseline of the benchmarks and the check of _normal_equations.
-        hidden, dhidden, yn = self._forward(w, xn)
+        # ``forward``: _forward(w, xn), when it was computed already.
+        hidden, dhidden, yn = forward if forward is not None else self._forward(w, xn)
         scale = 1.0 / self._y_scale  # d(target units)/d(normalized output)
         err = (yn - tn) * scale
         if not need_jacobian:
@@ -241,7 +242,7 @@ class LMRegressor(MultiOutputRegressor):
                 "hh": np.ix_(hid, hid), "oo": [np.ix_(o, o) for o in out],
                 "ho": [np.ix_(hid, o) for o in out], "oh": [np.ix_(o, hid) for o in out]}
 
-    def _normal_equations(self, w, xt, tn, layout):
+    def _normal_equations(self, w, xt, tn, layout, forward=None):
         """Errors, ``JᵀJ`` and ``Jᵀe`` without forming ``J``.
 
         Output ``k``'s weights touch only its own errors, with derivative ``scale_k·[h, 1]``;
@@ -252,7 +253,7 @@ class LMRegressor(MultiOutputRegressor):
         not couple to each other.
         """
         _, _, w2, _ = self._unpack(w)
-        hidden, dhidden, yn = self._forward(w, xt[:, :-1])
+        hidden, dhidden, yn = forward if forward is not None else self._forward(w, xt[:, :-1])
         scale = 1.0 / self._y_scale
         err = (yn - tn) * scale
         n, h = len(xt), self.hidden_layer_size
@@ -313,15 +314,21 @@ class LMRegressor(MultiOutputRegressor):
     #: Form the dense Jacobian instead of the structured normal equations (benchmarks only).
     _dense_jacobian = False
 
-    def _system(self, w, xt, tt, layout):
-        # (errors, JᵀJ, Jᵀe), with J and e in target units.
+    def _system(self, w, xt, tt, layout, forward=None):
+        # (errors, JᵀJ, Jᵀe), with J and e in target units; ``forward``: the network's forward
+        # pass at ``w`` on these rows, when the step's test computed it already.
         if self._dense_jacobian:
-            err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt)
+            err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt, forward=forward)
             return err, jac.T @ jac, jac.T @ err.ravel()
-        return self._normal_equations(w, xt, tt, layout)
+        return self._normal_equations(w, xt, tt, layout, forward)
 
     def _perf(self, w, x, t) -> float:
-        return float(np.mean(self._errors_and_jacobian(w, x, t, False)[0] ** 2))
+        return self._perf_and_forward(w, x, t)[0]
+
+    def _perf_and_forward(self, w, x, t) -> tuple[float, tuple]:
+        forward = self._forward(w, x)
+        err = self._errors_and_jacobian(w, x, t, False, forward)[0]
+        return float(np.mean(err**2)), forward
 
     def _train(self, w, x_train, tt, xv, tv) -> None:
         # MATLAB trainlm (R2012b on): stopping tests in this order at the top of each epoch,
@@ -368,18 +375,21 @@ class LMRegressor(MultiOutputRegressor):
                 stop = "max_fail"
             if stop:
                 break
+            forward = None
             while mu <= self.mu_max:
                 step = _solve_damped(jj, mu, je)
                 if step is not None:
                     w_new = w - step
-                    perf_new = self._perf(w_new, x_train, tt)
+                    perf_new, forward = self._perf_and_forward(w_new, x_train, tt)
                     if perf_new < perf:
                         w = w_new
                         mu = max(mu * self.mu_dec, MU_FLOOR)
                         break
+                forward = None
                 mu *= self.mu_inc
             epoch += 1
-            err, jj, je = self._system(w, xt, tt, layout)
+            # The accepted step's forward pass is the next epoch's (the same rows and weights).
+            err, jj, je = self._system(w, xt, tt, layout, forward)
             jj, je = jj * per_error, je * per_error
             perf = float(np.mean(err**2))
         if not has_val:
