@@ -91,10 +91,10 @@ class _DenseLM(LMRegressor):
     #: (the rows in reverse), "halves" (two products added), "einsum" (numpy's own loops).
     summation = "blas"
 
-    def _system(self, w, xt, tt, layout):
+    def _system(self, w, xt, tt, layout, forward=None):
         if self.summation == "blas":
-            return super()._system(w, xt, tt, layout)
-        err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt)
+            return super()._system(w, xt, tt, layout, forward)
+        err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt, forward=forward)
         e = err.ravel()
         if self.summation == "reversed":
             jac, e = jac[::-1], e[::-1]
