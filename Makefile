@@ -8,7 +8,11 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 BUILD := build
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
-EXECUTED := $(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))
+# The reproduction report reads the other chapters' results from the cache: it runs last, so
+# that it does not compute them a second time beside the chapters.
+REPORT := $(BUILD)/notebooks/10_report.ipynb
+EXECUTED := $(filter-out $(REPORT),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))) \
+  $(filter $(REPORT),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS)))
 # Tiny matrices: a multithreaded BLAS is slower than one thread on two cores.
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
@@ -44,6 +48,9 @@ $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
 	@echo "run $< -> $@"
 	@$(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
+
+# The report after every other chapter (it reads their results).
+$(REPORT): $(filter-out $(REPORT),$(EXECUTED))
 
 FORCE:
 
