@@ -25,12 +25,10 @@ export RERUN
 
 install: $(STAMP)
 
-# pip --no-compile: byte-compiling every installed module is about 30 s of the install; Python
-# compiles the modules it imports, on first import, instead.
 $(STAMP): environment.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -c '' 2>/dev/null || { echo "need python3.13, 3.12 or 3.11 on PATH (or make PYTHON=...)"; exit 1; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-compile -r environment.txt
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (tricept-nb)" >/dev/null
 	touch $(STAMP)
