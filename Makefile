@@ -21,7 +21,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # RERUN=1: execute every notebook, build the book and run every check, whatever ran before.
 export RERUN
 
-.PHONY: install test test-unit test-book test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench readme lint lab clean FORCE
+.PHONY: install test test-unit test-book test-html test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -102,11 +102,18 @@ test: install
 test-unit: install
 	@$(ONCE) unit -- $(BIN)/python -m pytest tests
 
+# After the notebooks: their outputs, the README and the book, beside the JupyterLab check
+# (which runs chapter 1 live from its source and needs nothing built).
 test-book: notebooks
+	@$(MAKE) --no-print-directory -j2 test-html test-lab
+
+test-html: install
 	@$(ONCE) outputs --input $(BUILD)/notebooks -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
 	$(BIN)/python -m tricept_nb.readme --check
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
 	@$(MAKE) --no-print-directory -j2 test-book-checks test-browser-check
+
+test-lab: install
 	@$(if $(CHROMIUM),$(ONCE) lab --stat $(CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
 
 test-book-checks: install
