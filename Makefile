@@ -117,15 +117,17 @@ test-lab: install
 	@$(if $(CHROMIUM),$(ONCE) lab --stat $(CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
 
 test-book-checks: install
-	@$(ONCE) book-checks --input book/_build/html -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
+	@$(ONCE) book-checks --input book/_build/html -- $(BOOK_CHECKS)
 
 test-browser-check: install
-	@$(if $(CHROMIUM),CHROMIUM="$(CHROMIUM)" $(ONCE) browser --input book/_build/html --stat $(CHROMIUM) -- \
-	  $(BIN)/python -m pytest -q -p no:cacheprovider tests/browser_check.py,$(MAKE) --no-print-directory browser-check)
+	@$(if $(CHROMIUM),CHROMIUM="$(CHROMIUM)" $(ONCE) browser --input book/_build/html --stat $(CHROMIUM) -- $(BROWSER_CHECK),\
+	  $(MAKE) --no-print-directory browser-check)
 
 # The built book's HTML (tests/book_checks.py), beside the browser check below.
+BOOK_CHECKS = $(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
+BROWSER_CHECK = $(BIN)/python -m pytest -q -p no:cacheprovider tests/browser_check.py
 book-checks: install
-	$(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
+	$(BOOK_CHECKS)
 
 # Every page of the built book in headless Chromium, offline, at 1280 px (tests/browser_check.py):
 # MathJax and JavaScript errors, requests off the machine, broken images, cut-off equations and
@@ -135,7 +137,7 @@ browser-check: install
 	@if [ -z "$(CHROMIUM)" ]; then \
 	  echo "make test: browser checks SKIPPED: no Chromium on PATH. Get them with 'apt-get install chromium'" \
 	    "(Debian/Ubuntu) or 'make test CHROMIUM=/path/to/chromium'."; \
-	else CHROMIUM="$(CHROMIUM)" $(BIN)/python -m pytest -q -p no:cacheprovider tests/browser_check.py; fi
+	else CHROMIUM="$(CHROMIUM)" $(BROWSER_CHECK); fi
 
 bench: install
 	$(BIN)/python benchmarks/run_all.py

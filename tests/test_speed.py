@@ -22,7 +22,7 @@ def test_fast_network_paths_match_predict():
     f_mlp, f_rbf = speed.mlp_single(mlp), speed.rbf_single(rbf)
     assert_allclose([f_mlp(p) for p in poses], mlp.predict(poses), rtol=1e-10, atol=1e-9)
     # The RBF's weights cancel: two summation orders agree only to the rounding bound.
-    bound = speed._rbf_rounding_bound(f_rbf, poses)
+    bound = speed._rbf_rounding_bound(speed._free_variables(f_rbf, speed.RBF_FOLDED), poses)
     assert np.all(np.abs(np.array([f_rbf(p) for p in poses]) - rbf.predict(poses)) <= bound + 1e-9)
 
 
@@ -33,9 +33,9 @@ def test_rbf_rounding_bound_holds_and_is_not_vacuous():
 
     _, rbf = speed.trained_pair(TriceptGeometry.preset("machine_size"))
     f_rbf = speed.rbf_single(rbf)
-    cells = dict(zip(f_rbf.__code__.co_freevars, (c.cell_contents for c in f_rbf.__closure__), strict=True))
+    cells = dict(zip(speed.RBF_FOLDED, speed._free_variables(f_rbf, speed.RBF_FOLDED), strict=True))
     poses = speed.random_workspace_poses(50, seed=4)
-    bound = speed._rbf_rounding_bound(f_rbf, poses)
+    bound = speed._rbf_rounding_bound(tuple(cells.values()), poses)
     for pose, b in zip(poses, bound, strict=True):
         act = np.exp(-((cells["centres"] - pose) ** 2) @ cells["weight"])
         exact = [math.fsum([*(act * cells["coef"][:, k]), cells["bias"][k]]) for k in range(3)]

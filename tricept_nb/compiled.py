@@ -29,7 +29,16 @@ except ImportError as err:  # pragma: no cover - numba is an optional extra of t
 from .bench import best_time
 from .geometry import PRESETS, TriceptGeometry
 from .kinematics import inverse_kinematics
-from .speed import ScaledModel, _rbf_rounding_bound, mlp_single, random_workspace_poses, rbf_single, trained_pair
+from .speed import (
+    RBF_FOLDED,
+    ScaledModel,
+    _free_variables,
+    _rbf_rounding_bound,
+    mlp_single,
+    random_workspace_poses,
+    rbf_single,
+    trained_pair,
+)
 from .validation import check_choice, check_count, check_geometry, check_seed
 
 __all__ = ["compiled_closed_form", "compiled_mlp", "compiled_rbf", "compiled_speed_table", "compiled_speed_report"]
@@ -95,20 +104,6 @@ def _rbf_many(poses, centres, weight, coef, bias, out):
         _rbf_one(poses[n], centres, weight, coef, bias, out[n])
 
 
-def _rounding_bound(kind: str, subject, poses: np.ndarray) -> np.ndarray | float:
-    # How far two summation orders of the same network may differ (see speed.py).
-    return _rbf_rounding_bound(rbf_single(subject), poses) if kind == "RBF" else 0.0
-
-
-def _free_variables(func, names) -> tuple:
-    # The folded weights of speed.mlp_single / rbf_single, by name: one computation, not two.
-    cells = dict(zip(func.__code__.co_freevars, (c.cell_contents for c in func.__closure__ or ()), strict=True))
-    missing = [n for n in names if n not in cells]
-    if missing:  # pragma: no cover - guards a change of speed.py
-        raise RuntimeError(f"{func.__qualname__} no longer holds {missing}")
-    return tuple(np.ascontiguousarray(cells[n], dtype=float) for n in names)
-
-
 def _as_batch(poses) -> np.ndarray:
     from .kinematics import check_poses
 
@@ -132,7 +127,7 @@ def _kernels(kind: str, subject) -> tuple:
         return _closed_form_pose, _closed_form_many, (g.a, g.b, g.d)
     if kind == "MLP":
         return _mlp_pose, _mlp_many, _free_variables(mlp_single(subject), ("w1", "b1", "w2", "b2"))
-    return _rbf_one, _rbf_many, _free_variables(rbf_single(subject), ("centres", "weight", "coef", "bias"))
+    return _rbf_one, _rbf_many, _free_variables(rbf_single(subject), RBF_FOLDED)
 
 
 def _batch_function(kind: str, subject):
@@ -218,7 +213,8 @@ def compiled_speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: Scale
         one(poses[0], *args, out)
         many(poses, *args, pred)  # compiles (or loads) both kernels before timing
         n_ref = len(reference[:100])
-        atol = 1e-6 + _rounding_bound(kind, subject, poses[:n_ref])
+        # How far two summation orders of the same network may differ (speed._rbf_rounding_bound).
+        atol = 1e-6 + (_rbf_rounding_bound(args, poses[:n_ref]) if kind == "RBF" else 0.0)
         if not (np.allclose(out, pred[0], rtol=1e-12, atol=1e-9)
                 and np.all(np.abs(pred[:n_ref] - reference[:100]) <= atol + 1e-9 * np.abs(reference[:100]))):
             raise RuntimeError(f"the compiled {name} disagrees with its Python form")

@@ -229,7 +229,12 @@ def rbf_plateau(curves: pd.DataFrame, after: int = RBF["neurons_at_mse_real"],
     if not until > after:
         raise ValueError(f"until={until} must be greater than after={after}")
     rows = []
-    for (data, variant), grp in curves.groupby(["data", "variant"], sort=False):
+    # Data kinds sorted, variants in RBF_VARIANTS' order (any other after them, as they come).
+    variants = sorted(curves["variant"].unique(), key=lambda v: list(RBF_VARIANTS).index(v)
+                      if v in RBF_VARIANTS else len(RBF_VARIANTS))
+    groups = curves.groupby(["data", "variant"])
+    for data, variant in sorted(groups.groups, key=lambda dv: (dv[0], variants.index(dv[1]))):
+        grp = groups.get_group((data, variant))
         ratios, picks = [], []
         for _, run in grp.groupby("seed"):
             run = run.sort_values("neurons")
@@ -241,10 +246,7 @@ def rbf_plateau(curves: pd.DataFrame, after: int = RBF["neurons_at_mse_real"],
                      "min": float(ratios.min()), "max": float(ratios.max()),
                      "flat seeds": int(np.sum(ratios > 1 - FLAT_SHARE)), "seeds": len(ratios),
                      "repeat picks between (max)": max(picks)})
-    order = {v: i for i, v in enumerate(RBF_VARIANTS)}
-    out = pd.DataFrame(rows)
-    return out.sort_values(["data", "variant"], key=lambda c: c.map(order) if c.name == "variant" else c,
-                           kind="stable", ignore_index=True)
+    return pd.DataFrame(rows)
 
 
 def performance_curves(df: pd.DataFrame, results: list[RunResult], data: str) -> dict:

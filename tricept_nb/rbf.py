@@ -297,9 +297,11 @@ class NewRBRegressor(MultiOutputRegressor):
 _BLOCK = 32  # candidate columns per pass: a block of P stays in cache between the steps
 
 
-def _column_stats(p: np.ndarray, weight: np.ndarray, t_sum: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    # PP_j = Σ_i P_ij² and (Pᵀd)_js = Σ_i P_ij t_is over all rows, from the distinct rows.
-    return (p * p).T @ weight, p.T @ t_sum
+def _column_stats(p: np.ndarray, weight: np.ndarray, t_sum: np.ndarray, squares: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    # PP_j = Σ_i P_ij² and (Pᵀd)_js = Σ_i P_ij t_is over all rows, from the distinct rows;
+    # ``squares``: a buffer of p's shape for P², if one is at hand.
+    return np.multiply(p, p, out=squares).T @ weight, p.T @ t_sum
 
 
 def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
@@ -321,8 +323,6 @@ def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
         wa = product[:, :block.shape[1]]
         np.multiply(w[:, np.newaxis], a[np.newaxis, :], out=wa)
         np.subtract(block, wa, out=block)
-        # _column_stats of the block, with its squares in the product's buffer.
-        pp[lo:lo + _BLOCK] = np.multiply(block, block, out=wa).T @ weight
-        pd_[lo:lo + _BLOCK] = block.T @ t_sum
+        pp[lo:lo + _BLOCK], pd_[lo:lo + _BLOCK] = _column_stats(block, weight, t_sum, squares=wa)
     return pp, pd_
 

@@ -9,7 +9,7 @@ notebook's checks reject), with one line naming it; 1 when a later cell fails or
 longer than ``--timeout`` seconds (default 1800), with one line naming the cell and the error.
 
 ``--skip-unchanged`` does not execute the notebook again when OUTPUT holds a successful run
-from the same inputs: the notebook, every file of the package, ``environment.txt`` and
+from the same inputs: the notebook, every module of the package, ``environment.txt`` and
 ``pyproject.toml``, the Python version, the ``TRICEPT_*`` environment variables, the kernel
 and the parameters, and the figures and data files that run wrote, still as it wrote them.
 Their hash is kept beside OUTPUT (``OUTPUT.inputs.json``). A notebook's outputs are a function of
@@ -44,8 +44,7 @@ def _timeout(text: str) -> float:
     return value
 
 
-_PACKAGE = Path(__file__).resolve().parent
-_ROOT = _PACKAGE.parent
+_ROOT = Path(__file__).resolve().parents[1]
 
 
 def _sha256(path: Path) -> str:
@@ -53,10 +52,12 @@ def _sha256(path: Path) -> str:
 
 
 def _inputs_key(notebook: Path, params: dict, kernel: str | None) -> str:
-    # Everything a chapter's outputs depend on, hashed (see the module docstring).
-    h = hashlib.sha256()
-    files = [notebook] + sorted(p for p in _PACKAGE.rglob("*") if p.is_file() and "__pycache__" not in p.parts)
-    files += [_ROOT / name for name in ("environment.txt", "pyproject.toml") if (_ROOT / name).exists()]
+    # Everything a chapter's outputs depend on, hashed (see the module docstring); the package
+    # by the computation cache's own fingerprint of its sources.
+    from .cache import code_fingerprint
+
+    h = hashlib.sha256(code_fingerprint().encode())
+    files = [notebook] + [_ROOT / name for name in ("environment.txt", "pyproject.toml") if (_ROOT / name).exists()]
     for path in files:
         h.update(str(path.relative_to(_ROOT) if path.is_relative_to(_ROOT) else path).encode())
         h.update(_sha256(path).encode())

@@ -172,13 +172,26 @@ def rbf_single(scaled: ScaledModel):
     return evaluate
 
 
-def _rbf_rounding_bound(rbf_fast, poses: np.ndarray) -> np.ndarray:
+#: The folded parameters :func:`rbf_single`'s function holds, by name.
+RBF_FOLDED = ("centres", "weight", "coef", "bias")
+
+
+def _free_variables(func, names) -> tuple:
+    # The folded weights of mlp_single / rbf_single, by name: one computation, not two.
+    cells = dict(zip(func.__code__.co_freevars, (c.cell_contents for c in func.__closure__ or ()), strict=True))
+    missing = [n for n in names if n not in cells]
+    if missing:  # pragma: no cover - guards a change of mlp_single / rbf_single
+        raise RuntimeError(f"{func.__qualname__} no longer holds {missing}")
+    return tuple(np.ascontiguousarray(cells[n], dtype=float) for n in names)
+
+
+def _rbf_rounding_bound(folded: tuple, poses: np.ndarray) -> np.ndarray:
     # Two summation orders of the RBF's output Σ_j act_j·coef_j + bias differ by at most
     # 2·γ_n·(Σ_j |act_j·coef_j| + |bias|) (n terms, γ_n = n·eps/(1 − n·eps)), per pose and
-    # output. The toolbox's basic solution can give large coefficients of opposite signs,
-    # whose cancellation leaves fewer digits than the outputs' size suggests.
-    cells = dict(zip(rbf_fast.__code__.co_freevars, (c.cell_contents for c in rbf_fast.__closure__), strict=True))
-    centres, weight, coef, bias = (cells[k] for k in ("centres", "weight", "coef", "bias"))
+    # output; ``folded``: rbf_single's parameters (RBF_FOLDED). The toolbox's basic solution can
+    # give large coefficients of opposite signs, whose cancellation leaves fewer digits than the
+    # outputs' size suggests.
+    centres, weight, coef, bias = folded
     poses = np.atleast_2d(poses)
     act = np.exp(-((poses[:, np.newaxis, :] - centres[np.newaxis]) ** 2) @ weight)
     n = len(centres) + 1
@@ -238,7 +251,7 @@ def speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *
     p0 = singles[0]
     assert np.allclose(mlp_fast(p0), mlp.predict(p0[np.newaxis])[0], rtol=1e-9, atol=1e-9)
     assert np.all(np.abs(rbf_fast(p0) - rbf.predict(p0[np.newaxis])[0])
-                  <= 1e-9 + 1e-9 * np.abs(rbf_fast(p0)) + _rbf_rounding_bound(rbf_fast, p0)[0])
+                  <= 1e-9 + 1e-9 * np.abs(rbf_fast(p0)) + _rbf_rounding_bound(_free_variables(rbf_fast, RBF_FOLDED), p0)[0])
     base_single, (base_batch, _) = rows["closed form (10)-(12)"]
     out = []
     for name, (single, (batch, pred)) in rows.items():
