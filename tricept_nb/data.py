@@ -28,6 +28,7 @@ from .validation import (
 )
 
 __all__ = [
+    "PAPER_FIT_SHA256",
     "INPUT_COLUMNS",
     "TARGET_COLUMNS",
     "dividerand",
@@ -36,6 +37,10 @@ __all__ = [
     "read_dataset",
     "split_arrays",
 ]
+
+#: SHA-256 of ``write_dataset(make_dataset(TriceptGeometry.paper_fit()), path)``: the data set
+#: of the chapters, the same bits on every machine (``tests/test_reproducible_data.py``).
+PAPER_FIT_SHA256 = "5f0821a8a685dd3b5127953bb9f10320c55f66b66c505405694c82eae2edd31d"
 
 INPUT_COLUMNS = ("theta_rad", "psi_rad", "c_mm")
 TARGET_COLUMNS = ("q1_mm", "q2_mm", "q3_mm")
@@ -97,7 +102,9 @@ def make_dataset(geometry: TriceptGeometry, n_samples: int = N_SAMPLES, seed: in
     check_passive_leg(passive_leg)
     seed = check_random_state(seed, "seed")
     poses = paper_trajectory(n_samples).poses if poses is None else check_poses(poses)
-    q = inverse_kinematics(poses, geometry, passive_leg=passive_leg)
+    # Correctly rounded trigonometry and a fixed order of IEEE operations: the data set is
+    # the same bits on every machine (its SHA-256 is pinned in the tests).
+    q = inverse_kinematics(poses, geometry, passive_leg=passive_leg, reproducible=True)
     df = pd.DataFrame(np.hstack([poses, q]), columns=[*INPUT_COLUMNS, *TARGET_COLUMNS])
     df["split"] = dividerand(len(df), seed)
     return df

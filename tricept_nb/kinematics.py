@@ -13,13 +13,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import TriceptGeometry, check_passive_leg
-from .validation import check_array, check_count, check_geometry, check_numbers, check_real
+from .validation import check_array, check_bool, check_count, check_geometry, check_numbers, check_real
 
 __all__ = [
     "ANGLE_LIMIT",
     "ForwardKinematicsResult",
     "check_poses",
     "check_leg_lengths",
+    "correctly_rounded_cos_sin",
     "rotation_from_angles",
     "joint_positions",
     "inverse_kinematics",
@@ -138,8 +139,47 @@ def _angles(theta, psi) -> tuple[np.ndarray, np.ndarray]:
     return theta, psi
 
 
-def _rotation(theta: np.ndarray, psi: np.ndarray) -> np.ndarray:
-    ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
+def correctly_rounded_cos_sin(x) -> tuple[np.ndarray, np.ndarray]:
+    """``cos x`` and ``sin x``, each the float64 nearest the exact value, on every machine.
+
+    ``np.cos`` and ``np.sin`` call the C library (or a vector library) of the machine, whose
+    results differ in the last bit between CPUs (FMA or not) and libraries. Here each distinct
+    value of ``x`` is evaluated with mpmath at 200 bits and rounded once to float64: pure
+    integer arithmetic, the same on every machine, and correctly rounded (the hardest float64
+    argument known for sin or cos needs fewer than 130 bits to round correctly).
+
+    Parameters
+    ----------
+    x : array-like
+        Angles [rad].
+
+    Returns
+    -------
+    cos, sin : ndarray, of the shape of ``x``
+    """
+    import mpmath
+
+    x = np.asarray(x, dtype=float)
+    values, inverse = np.unique(x, return_inverse=True)
+    cos = np.empty(values.shape)
+    sin = np.empty(values.shape)
+    with mpmath.workprec(_TRIG_BITS):
+        for k, v in enumerate(values.tolist()):
+            c, s = mpmath.cos_sin(mpmath.mpf(v))
+            cos[k], sin[k] = float(c), float(s)
+    return cos[inverse].reshape(x.shape), sin[inverse].reshape(x.shape)
+
+
+#: Working precision of :func:`correctly_rounded_cos_sin` [bits].
+_TRIG_BITS = 200
+
+
+def _cos_sin(x: np.ndarray, reproducible: bool) -> tuple[np.ndarray, np.ndarray]:
+    return correctly_rounded_cos_sin(x) if reproducible else (np.cos(x), np.sin(x))
+
+
+def _rotation(theta: np.ndarray, psi: np.ndarray, reproducible: bool = False) -> np.ndarray:
+    (ct, st), (cp, sp) = _cos_sin(theta, reproducible), _cos_sin(psi, reproducible)
     zero = np.zeros_like(ct)
     return np.stack(
         [
@@ -208,18 +248,22 @@ def joint_positions(
     return _joint_positions(check_poses(poses), check_geometry(geometry), passive_leg)
 
 
-def _joint_positions(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str) -> np.ndarray:
-    # joint_positions of checked arguments (Newton calls it many times).
-    rot = _rotation(x[:, 0], x[:, 1])
+def _joint_positions(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str,
+                     reproducible: bool = False) -> np.ndarray:
+    # joint_positions of checked arguments (Newton calls it many times). R·a as three
+    # elementwise products summed in a fixed order: einsum and BLAS choose their order (and
+    # fused multiply-adds) by CPU, elementwise IEEE operations round the same everywhere.
+    rot = _rotation(x[:, 0], x[:, 1], reproducible)
     local = _local_points(x[:, 2], geometry, passive_leg)
-    points = np.einsum("njk,nik->nij", rot, local)
+    r, a = rot[:, np.newaxis, :, :], local[:, :, np.newaxis, :]
+    points = (r[..., 0] * a[..., 0] + r[..., 1] * a[..., 1]) + r[..., 2] * a[..., 2]
     if passive_leg == "fixed":
         points[:, :, 2] += x[:, 2:3]
     return points
 
 
 def inverse_kinematics(
-    poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed"
+    poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed", reproducible: bool = False
 ) -> np.ndarray:
     """Actuator lengths for given poses: ``q_i = |A_i − B_i|``, Eqs. (8)–(12), corrected.
 
@@ -232,6 +276,10 @@ def inverse_kinematics(
         θ [rad], ψ [rad], c [mm].
     geometry : TriceptGeometry
     passive_leg : {"fixed", "rotating"}
+    reproducible : bool
+        If True, cos and sin are correctly rounded (:func:`correctly_rounded_cos_sin`, about
+        0.1 ms a distinct angle), and every other step is an IEEE operation in a fixed order:
+        the result is the same bits on every machine. The data set is computed so.
 
     Returns
     -------
@@ -244,14 +292,15 @@ def inverse_kinematics(
         On poses that :func:`check_poses` rejects.
     """
     check_passive_leg(passive_leg)
+    reproducible = check_bool(reproducible, "reproducible")
     x = check_poses(poses)
-    q = _inverse(x, check_geometry(geometry), passive_leg)
+    q = _inverse(x, check_geometry(geometry), passive_leg, reproducible)
     return q[0] if np.ndim(poses) == 1 and x.shape[0] == 1 else q
 
 
-def _inverse(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str) -> np.ndarray:
-    diff = _joint_positions(x, geometry, passive_leg) - geometry.base_points()
-    return np.sqrt(np.einsum("nij,nij->ni", diff, diff))
+def _inverse(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str, reproducible: bool = False) -> np.ndarray:
+    diff = _joint_positions(x, geometry, passive_leg, reproducible) - geometry.base_points()
+    return np.sqrt((diff[..., 0] * diff[..., 0] + diff[..., 1] * diff[..., 1]) + diff[..., 2] * diff[..., 2])
 
 
 def jacobian(poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed") -> np.ndarray:

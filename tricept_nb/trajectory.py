@@ -31,6 +31,7 @@ __all__ = [
     "WAYPOINTS",
     "DURATIONS",
     "minimum_jerk",
+    "correctly_rounded_cube",
     "Trajectory",
     "paper_trajectory",
     "fit_durations",
@@ -76,11 +77,39 @@ _DATASET_COLUMNS = ("theta_rad", "psi_rad", "c_mm", "q1_mm", "q2_mm", "q3_mm")
 
 def minimum_jerk(tau):
     """Minimum-jerk blend ``s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`` on [0, 1]: s(0)=0, s(1)=1, and zero
-    velocity and acceleration at both ends."""
+    velocity and acceleration at both ends.
+
+    Evaluated as ``τ³ · (10 − 15τ + 6τ²)`` with ``τ³`` correctly rounded
+    (:func:`correctly_rounded_cube`) and every other step an IEEE operation: the same bits on
+    every machine. (``tau**3`` in numpy calls ``pow``, which some CPUs route to a vector library
+    that is not correctly rounded.)
+    """
     tau = check_numbers(tau, "tau")
     if tau.size and (tau.min() < 0 or tau.max() > 1):
         raise ValueError(f"tau must lie in [0, 1], got values in [{tau.min()}, {tau.max()}]")
-    return tau**3 * (10 - 15 * tau + 6 * tau**2)
+    return correctly_rounded_cube(tau) * (10 - 15 * tau + 6 * (tau * tau))
+
+
+def correctly_rounded_cube(x) -> np.ndarray:
+    """``x³``, each element the float64 nearest the exact cube, on every machine.
+
+    The cube of a float64 is exact in integers: ``m³ · 2^(3e)`` for ``x = m · 2^e``. Python's
+    conversion of the exact fraction to float rounds once, to nearest.
+
+    Parameters
+    ----------
+    x : array-like of float
+
+    Returns
+    -------
+    ndarray of float64, the shape of ``x``
+    """
+    from fractions import Fraction
+
+    x = np.asarray(x, dtype=float)
+    values, inverse = np.unique(x, return_inverse=True)
+    cubes = np.array([float(Fraction(v) ** 3) for v in values.tolist()], dtype=float)
+    return cubes[inverse].reshape(x.shape)
 
 
 def _segments(waypoints: np.ndarray, durations, fine: int | None = None):
