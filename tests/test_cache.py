@@ -199,3 +199,16 @@ def test_source_changed_while_running_is_not_stored(build, live_module):
     importlib.reload(mod)
     assert cached(mod.f, 1) == 1
     assert not list((build / "cache").glob("*.pkl"))
+
+
+def test_key_covers_the_numeric_environment(build, monkeypatch):
+    # A result computed under another BLAS kernel or CPU dispatch is not the one this machine
+    # computes: it is not reused (the knobs that emulate another machine get their own entries).
+    monkeypatch.delenv("OPENBLAS_CORETYPE", raising=False)
+    base = cache_key(slow_square, 3)
+    monkeypatch.setenv("OPENBLAS_CORETYPE", "Prescott")
+    assert cache_key(slow_square, 3) != base
+    monkeypatch.delenv("OPENBLAS_CORETYPE")
+    assert cache_key(slow_square, 3) == base
+    monkeypatch.setattr(cache, "_cpu_model", lambda: "another CPU")
+    assert cache_key(slow_square, 3) != base

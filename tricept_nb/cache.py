@@ -2,8 +2,9 @@
 
 The key is the SHA-256 of the function's module and qualified name, the pickled arguments,
 the versions of Python and of the libraries that compute (numpy, scipy, scikit-learn, sympy,
-pandas), and the source of every module of the package and of the function's own module, read
-at call time. Entries live in ``build/cache`` (``make clean`` removes them).
+pandas), what decides their rounding on this machine (the CPU and the variables that emulate
+another, :func:`numeric_environment`), and the source of every module of the package and of the
+function's own module, read at call time. Entries live in ``build/cache`` (``make clean`` removes them).
 
 What the cache guarantees:
 
@@ -48,7 +49,8 @@ import numpy as np
 
 from .paths import build_dir
 
-__all__ = ["cached", "code_fingerprint", "cache_key", "library_versions", "prune", "CacheWarning"]
+__all__ = ["cached", "code_fingerprint", "cache_key", "library_versions", "numeric_environment", "prune",
+           "CacheWarning"]
 
 #: Libraries whose results the cached functions depend on; their versions enter the key.
 LIBRARIES = ("numpy", "scipy", "scikit-learn", "sympy", "pandas")
@@ -103,6 +105,40 @@ def library_versions() -> dict[str, str]:
         except importlib.metadata.PackageNotFoundError:
             out[name] = "absent"
     return out
+
+
+#: Environment variables that change how the same code rounds (they emulate another CPU on
+#: this one); their values enter the key beside the CPU's own description.
+NUMERIC_ENVIRONMENT = ("NPY_DISABLE_CPU_FEATURES", "NPY_ENABLE_CPU_FEATURES", "OPENBLAS_CORETYPE",
+                       "GLIBC_TUNABLES", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def numeric_environment() -> dict[str, str]:
+    """What decides the rounding of the same code on this machine: the CPU (its model and the
+    features numpy dispatches to) and the variables of :data:`NUMERIC_ENVIRONMENT`.
+
+    Results computed under one of these are not reused under another: a cached newrb fit from an
+    AVX-512 machine is not the fit an AVX2 machine computes.
+    """
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # numpy < 2
+        from numpy.core._multiarray_umath import __cpu_features__ as features
+    out = {name: os.environ.get(name, "") for name in NUMERIC_ENVIRONMENT}
+    out["machine"] = platform.machine()
+    out["cpu"] = _cpu_model()
+    out["numpy features"] = ",".join(sorted(k for k, on in features.items() if on))
+    return out
+
+
+def _cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8", errors="replace").splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor()
 
 
 def _check_cacheable(func) -> None:
@@ -215,6 +251,7 @@ def cache_key(func, /, *args, **kwargs) -> str:
     digest = hashlib.sha256()
     digest.update(f"{func.__module__}.{func.__qualname__}\n{_code_state(func)}\n".encode())
     digest.update(repr(sorted(library_versions().items())).encode())
+    digest.update(repr(sorted(numeric_environment().items())).encode())
     # Arguments by content (pickle), not by repr: a DataFrame's repr is truncated and an
     # object's repr may hold its address.
     try:

@@ -61,7 +61,10 @@ def _inputs_key(notebook: Path, params: dict, kernel: str | None) -> str:
     for path in files:
         h.update(str(path.relative_to(_ROOT) if path.is_relative_to(_ROOT) else path).encode())
         h.update(_sha256(path).encode())
+    from .cache import numeric_environment
+
     env = sorted((k, v) for k, v in os.environ.items() if k.startswith("TRICEPT_"))
+    env += sorted(numeric_environment().items())
     h.update(repr((sys.version, env, kernel, sorted(params.items(), key=repr))).encode())
     return h.hexdigest()
 
