@@ -40,3 +40,11 @@ def test_download_links_are_relative_to_the_chapters(tmp_path):
     assert book.download_links([tmp_path / "d.csv"]).startswith("Download: {download}`d.csv <")
     with pytest.raises(ValueError, match="labels"):
         book.download_links([tmp_path / "d.csv"], ["a", "b"])
+
+
+def test_word_list_reads_as_prose():
+    assert book.word_list(["a"]) == "a"
+    assert book.word_list(["a", "b"]) == "a and b"
+    assert book.word_list(["a", "b", "c"], "or") == "a, b or c"
+    with pytest.raises(ValueError, match="at least one"):
+        book.word_list([])

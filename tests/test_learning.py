@@ -90,3 +90,79 @@ def test_figure_draws_every_curve(table):
 def test_bad_input_names_the_parameter(call, match):
     with pytest.raises((ValueError, TypeError), match=match):
         call()
+
+
+def _curve(mlp, rbf):
+    """A learning_curves table: mlp {(hidden, samples): error}, rbf {(neurons, samples): error}."""
+    rows = [("MLP", s, n, e, 1.0, 0.2) for (s, n), e in mlp.items()]
+    rows += [("RBF", s, n, e, 1.0, 2.0) for (s, n), e in rbf.items()]
+    return pd.DataFrame(rows, columns=["network", "size", "samples", "max |error| [mm]", "fit [s]",
+                                       "predict [µs/pose]"])
+
+
+def _refs(baseline_error, closed_time=0.05, closed_error=2e-13):
+    return pd.DataFrame([("closed form (10)-(12)", 0, 0, closed_error, 0.0, closed_time),
+                         ("kernel ridge (Gaussian) (chapter 8)", np.nan, 4095, baseline_error, 1.0, 30.0)],
+                        columns=["network", "size", "samples", "max |error| [mm]", "fit [s]", "predict [µs/pose]"])
+
+
+UNSTEADY_MLP = {(5, 500): 5.5, (10, 500): 3.8, (5, 2000): 4.6, (10, 2000): 0.9, (20, 2000): 2.0}
+STEADY_MLP = {(5, 500): 0.5, (10, 500): 0.004, (5, 2000): 0.3, (10, 2000): 0.0008}
+
+
+def test_learning_verdict_nothing_reached():
+    curves = {"machine_size": _curve(UNSTEADY_MLP, {(100, 250): 0.4, (200, 250): 0.05, (100, 500): 0.25,
+                                                    (200, 500): 0.03, (400, 500): 0.0176})}
+    text = le.learning_verdict(curves, {"machine_size": _refs(0.065)}, 200)
+    assert "On the machine-size platform nothing in the sweep reaches 10 µm." in text
+    assert "reached: yes" not in text and " reaches 10 µm with" not in text
+    assert "do not help steadily within 200 LM epochs" in text
+    assert "improves steadily with its neurons, to 0.0176 mm at 400" in text
+    assert "and with its samples (with 200 neurons: 0.05 mm from 250 poses and 0.03 mm from 500 poses)" in text
+    assert "misses by 0.065 mm, more than 10 µm." in text
+    assert "Nothing but the closed form comes within 1 µm." in text
+
+
+def test_learning_verdict_reached_on_both_sides_of_each_threshold():
+    # The RBF at 0.0099 mm reaches 10 µm; at 0.0101 it would not. It rises again at 400.
+    rbf = {(100, 250): 0.3, (200, 250): 0.02, (100, 500): 0.1, (200, 500): 0.0099, (400, 500): 0.0127}
+    curves = {"paper_fit": _curve(STEADY_MLP, rbf)}
+    text = le.learning_verdict(curves, {"paper_fit": _refs(0.0009)}, 200)
+    assert "On the reconstructed `paper_fit`" in text and "nothing in the sweep" not in text
+    assert "the MLP reaches 10 µm with 10 hidden neurons from 500 poses and the RBF network reaches 10 µm with 200" in text
+    assert "The MLP improves steadily with hidden neurons and samples, to 0.0008 mm" in text
+    assert "but not steadily: from 200 to 400 neurons (500 poses) its error rises from 0.0099 to 0.0127 mm" in text
+    assert "misses by 0.0009 mm, within 10 µm." in text
+    assert ("Within 1 µm: the MLP with 10 hidden neurons on `paper_fit` and chapter 8's kernel ridge (Gaussian) on "
+            "`paper_fit`, besides the closed form.") in text
+    rbf[(200, 500)] = 0.0101
+    text = le.learning_verdict({"paper_fit": _curve(UNSTEADY_MLP, rbf)}, {"paper_fit": _refs(0.0011)}, 200)
+    assert "nothing in the sweep reaches 10 µm" in text and "Nothing but the closed form comes within 1 µm." in text
+
+
+def test_learning_verdict_samples_that_do_not_help():
+    rbf = {(100, 250): 0.1, (200, 250): 0.02, (100, 500): 0.2, (200, 500): 0.03}
+    text = le.learning_verdict({"machine_size": _curve(UNSTEADY_MLP, rbf)}, {"machine_size": _refs(0.06)}, 50)
+    assert "; more samples do not help steadily (with 200 neurons: 0.02 mm from 250 poses and 0.03 mm" in text
+    assert "and with its samples" not in text
+
+
+def test_learning_verdict_checks_its_input():
+    with pytest.raises(ValueError, match="same, non-empty set"):
+        le.learning_verdict({"a": _curve(STEADY_MLP, {})}, {}, 10)
+
+
+def test_learning_speed_verdict_on_both_sides():
+    curves = {"machine_size": _curve(UNSTEADY_MLP, {(100, 500): 0.03}), "paper_fit": _curve(STEADY_MLP, {(100, 500): 0.005})}
+    text = le.learning_speed_verdict(curves, {g: _refs(0.06) for g in curves})
+    assert "agrees with the general inverse kinematics to rounding (2.0e-13 mm)" in text
+    assert "it is the fastest per pose on every geometry, and the next fastest takes 4.0 times as long" in text
+    assert "would still lose to ten lines of trigonometry" in text and "larger and trained longer" in text
+    reached = {"paper_fit": curves["paper_fit"]}
+    text = le.learning_speed_verdict(reached, {"paper_fit": _refs(0.06)})
+    assert "fastest per pose on `paper_fit`" in text and "Where a network of the sweep reaches" in text
+    text = le.learning_speed_verdict(curves, {"machine_size": _refs(0.06, closed_time=0.5, closed_error=1e-6),
+                                              "paper_fit": _refs(0.06)})
+    assert "differs from the general inverse kinematics by up to 1.0e-06 mm" in text
+    assert "per pose it is not the fastest on the machine-size platform (MLP takes 0.40 times as long)" in text
+    assert "fastest per pose on every geometry" not in text and "it errs where the closed form does not" in text

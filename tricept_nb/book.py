@@ -20,7 +20,7 @@ import pandas as pd
 from .validation import ParameterTypeError, check_bool, check_int, check_numbers, check_real
 
 __all__ = ["as_printed", "column_format", "fixed", "markdown_table", "statistics_beside_printed", "download_links",
-           "show_figure", "MISSING", "SYMBOLS"]
+           "show_figure", "word_list", "MISSING", "SYMBOLS"]
 
 #: How the chapters name the paper's inputs and targets.
 SYMBOLS = {"theta": "θ", "psi": "ψ", "c": "c", "q1": "q1", "q2": "q2", "q3": "q3"}
@@ -207,3 +207,14 @@ def show_figure(fig, path) -> None:
     display(fig)
     plt.close(fig)
     display(Markdown(download_links([path])))
+
+
+def word_list(items, conjunction: str = "and") -> str:
+    """``items`` as prose: ``"a"``, ``"a and b"``, ``"a, b and c"`` (``conjunction`` between
+    the last two). A generated sentence calls it so that one, two or many items read alike."""
+    items = [str(i) for i in items]
+    if not items:
+        raise ValueError("word_list needs at least one item")
+    if len(items) == 1:
+        return items[0]
+    return ", ".join(items[:-1]) + f" {conjunction} " + items[-1]

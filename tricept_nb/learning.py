@@ -18,6 +18,7 @@ import time
 import numpy as np
 import pandas as pd
 
+from .book import word_list
 from .geometry import PRESETS, TriceptGeometry
 from .kinematics import inverse_kinematics
 from .mlp import LMRegressor
@@ -37,7 +38,8 @@ from .validation import (
 )
 
 __all__ = ["THRESHOLDS_MM", "evaluation_poses", "box_training_set", "mlp_point", "rbf_curve",
-           "learning_curves", "smallest_reaching", "reference_rows"]
+           "learning_curves", "smallest_reaching", "reference_rows", "learning_verdict",
+           "learning_speed_verdict"]
 
 #: Machine-tool accuracies [mm] the chapter asks for: 10 µm and 1 µm.
 THRESHOLDS_MM = (0.01, 0.001)
@@ -273,3 +275,164 @@ def reference_rows(geometry_preset: str, baselines: pd.DataFrame, seed: int = 0,
         (f"{best['model']} (chapter 8)", np.nan, n_fit, float(best["max |error| box [mm]"]), float(best["fit [s]"]),
          float(best[predict[0]]) / n_test * 1e6),
     ], columns=list(_COLUMNS))
+
+
+#: How the verdict names a preset: where it stands first in a sentence, and in a list.
+_GEOMETRY_LONG = {"machine_size": "the machine-size platform",
+                  "paper_fit": "the reconstructed `paper_fit`, whose legs barely depend on the tilts,"}
+_GEOMETRY_SHORT = {"machine_size": "the machine-size platform"}
+_NETWORK = {"MLP": ("the MLP", "hidden neurons"), "RBF": ("the RBF network", "neurons")}
+
+
+def _short(geometry: str) -> str:
+    return _GEOMETRY_SHORT.get(geometry, f"`{geometry}`")
+
+
+def _micrometres(threshold: float) -> str:
+    return f"{threshold * 1000:g} µm"
+
+
+def _first_rise(sub: pd.DataFrame, along: str, within: str):
+    """The first step along ``along`` (within each value of ``within``) where the error grows,
+    as ``(within value, from, to, error from, error to)``; None where the error never grows."""
+    for key, group in sub.groupby(within, sort=True):
+        group = group.sort_values(along, kind="stable")
+        errors, steps = group["max |error| [mm]"].to_numpy(), group[along].to_numpy()
+        for k in range(1, len(errors)):
+            if errors[k] > errors[k - 1]:
+                return key, steps[k - 1], steps[k], errors[k - 1], errors[k]
+    return None
+
+
+def _reach_sentence(geometry: str, best: pd.DataFrame, threshold: float) -> str:
+    at = best[best["threshold [mm]"] == threshold]
+    where = _GEOMETRY_LONG.get(geometry, f"`{geometry}`")
+    if not at["reached"].any():
+        return f"On {where} nothing in the sweep reaches {_micrometres(threshold)}."
+    clauses = []
+    for r in sorted(at.to_dict("records"), key=lambda r: not r["reached"]):
+        name, unit = _NETWORK.get(r["network"], (r["network"], "units"))
+        clauses.append(f"{name} reaches {_micrometres(threshold)} with {int(r['size'])} {unit} from "
+                       f"{int(r['samples'])} poses" if r["reached"] else f"{name} does not")
+    return f"On {where} " + word_list(clauses) + "."
+
+
+def _mlp_sentence(sub: pd.DataFrame, epochs: int) -> str:
+    best = sub.loc[sub["max |error| [mm]"].idxmin()]
+    where = f"{int(best['size'])} hidden neurons and {int(best['samples'])} poses"
+    if _first_rise(sub, "size", "samples") is None and _first_rise(sub, "samples", "size") is None:
+        return f"The MLP improves steadily with hidden neurons and samples, to {best['max |error| [mm]']:.3g} mm with {where}."
+    return (f"The best MLP misses by {best['max |error| [mm]']:.3g} mm ({where}), and more hidden neurons or "
+            f"samples do not help steadily within {epochs} LM epochs: the training, not the size, limits it.")
+
+
+def _rbf_sentence(sub: pd.DataFrame) -> str:
+    best = sub.loc[sub["max |error| [mm]"].idxmin()]
+    text = f"to {best['max |error| [mm]']:.3g} mm at {int(best['size'])} ({int(best['samples'])} poses)"
+    rise = _first_rise(sub, "size", "samples")
+    if rise is None:
+        text = f"The RBF network improves steadily with its neurons, {text}"
+    else:
+        n, lo, hi, e_lo, e_hi = rise
+        text = (f"The RBF network improves with its neurons, {text}, but not steadily: from {int(lo)} to "
+                f"{int(hi)} neurons ({int(n)} poses) its error rises from {e_lo:.3g} to {e_hi:.3g} mm")
+    groups = list(sub.groupby("samples", sort=True))
+    if len(groups) > 1:
+        common = max(set.intersection(*(set(g["size"]) for _, g in groups)))
+        errors = [float(g.loc[g["size"] == common, "max |error| [mm]"].iloc[0]) for _, g in groups]
+        steady = all(b < a for a, b in zip(errors, errors[1:], strict=False))
+        text += (", and with its samples" if steady else "; more samples do not help steadily") + (
+            f" (with {int(common)} neurons: "
+            + word_list([f"{e:.3g} mm from {int(n)} poses" for e, (n, _) in zip(errors, groups, strict=True)]) + ")")
+    return text + "."
+
+
+def _checked(curves: dict, references: dict, thresholds):
+    if not curves or set(curves) != set(references):
+        raise ValueError("curves and references must name the same, non-empty set of presets")
+    coarse, fine = check_real_sequence(thresholds, "thresholds", minimum=0.0, exclusive_minimum=True)
+    for g in curves:
+        check_dataframe(curves[g], f"curves[{g!r}]", _COLUMNS)
+        check_dataframe(references[g], f"references[{g!r}]", _COLUMNS)
+    return {g: smallest_reaching(t, (coarse, fine)) for g, t in curves.items()}, coarse, fine
+
+
+def learning_verdict(curves: dict, references: dict, epochs: int, thresholds=THRESHOLDS_MM) -> str:
+    """Chapter 12's verdict on accuracy, every sentence chosen by the results it states.
+
+    Parameters
+    ----------
+    curves : dict of str to DataFrame
+        Per geometry preset, :func:`learning_curves`.
+    references : dict of str to DataFrame
+        Per preset, :func:`reference_rows`: the closed form, then chapter 8's best model.
+    epochs : int
+        The LM epochs the MLPs were trained for.
+    thresholds : (float, float)
+        The coarse and the fine accuracy [mm] (10 µm and 1 µm).
+
+    Returns
+    -------
+    str
+        Markdown: per preset, whether and with what each network reaches the coarse threshold,
+        how the errors move with size and samples, chapter 8's best model beside them; then
+        what reaches the fine threshold. No timing: :func:`learning_speed_verdict` has those.
+    """
+    bests, coarse, fine = _checked(curves, references, thresholds)
+    epochs = check_count(epochs, "epochs")
+    paragraphs, fine_hits = [], []
+    for g, table in curves.items():
+        best, base = bests[g], references[g].iloc[1]
+        words = [_reach_sentence(g, best, coarse)]
+        if (table["network"] == "MLP").any():
+            words.append(_mlp_sentence(table[table["network"] == "MLP"], epochs))
+        if (table["network"] == "RBF").any():
+            words.append(_rbf_sentence(table[table["network"] == "RBF"]))
+        name = base["network"].removesuffix(" (chapter 8)")
+        words.append(f"Chapter 8's most accurate model trained on the box ({name}) misses by "
+                     f"{base['max |error| [mm]']:.3g} mm, " + ("within" if base["max |error| [mm]"] <= coarse
+                                                              else "more than") + f" {_micrometres(coarse)}.")
+        paragraphs.append(" ".join(words))
+        for r in best[(best["threshold [mm]"] == fine) & best["reached"]].to_dict("records"):
+            net, unit = _NETWORK.get(r["network"], (r["network"], "units"))
+            fine_hits.append(f"{net} with {int(r['size'])} {unit} on {_short(g)}")
+        if base["max |error| [mm]"] <= fine:
+            fine_hits.append(f"chapter 8's {name} on {_short(g)}")
+    paragraphs.append(f"Within {_micrometres(fine)}: {word_list(fine_hits)}, besides the closed form." if fine_hits
+                      else f"Nothing but the closed form comes within {_micrometres(fine)}.")
+    return "**Verdict.** " + "\n\n".join(paragraphs)
+
+
+def learning_speed_verdict(curves: dict, references: dict, thresholds=THRESHOLDS_MM) -> str:
+    """Chapter 12's closing sentences: the closed form's error, whether it is the fastest per
+    pose among the networks :func:`smallest_reaching` picks and chapter 8's best model, and
+    what that leaves a network.
+
+    Parameters are those of :func:`learning_verdict` (no epochs). The times are the machine's:
+    the sentences that compare them are chosen by them.
+    """
+    bests, coarse, _ = _checked(curves, references, thresholds)
+    ratios, slower = [], []
+    unreached = False
+    for g, best in bests.items():
+        refs = references[g]
+        unreached |= not best.loc[best["threshold [mm]"] == coarse, "reached"].any()
+        others = pd.concat([best.drop_duplicates(["network", "size", "samples"]), refs.iloc[[1]]])
+        fastest = others.loc[others["predict [µs/pose]"].idxmin()]
+        ratio = float(fastest["predict [µs/pose]"] / refs.iloc[0]["predict [µs/pose]"])
+        (ratios if ratio > 1 else slower).append((g, ratio, fastest))
+    worst = max(float(r.iloc[0]["max |error| [mm]"]) for r in references.values())
+    text = "The closed form needs no training and " + (
+        f"agrees with the general inverse kinematics to rounding ({worst:.1e} mm)" if worst <= 1e-9
+        else f"differs from the general inverse kinematics by up to {worst:.1e} mm")
+    if not slower:
+        return (text + "; it is the fastest per pose on " + ("every geometry" if len(ratios) > 1 else _short(ratios[0][0]))
+                + ", and the next fastest takes " + word_list([f"{r:.1f} times as long on {_short(g)}" for g, r, _ in ratios])
+                + ". " + ("A network that a machine tool could use instead of the inverse kinematics would have to be "
+                          "larger and trained longer than any here — and would still lose to ten lines of trigonometry."
+                          if unreached else "Where a network of the sweep reaches machine-tool accuracy, it still "
+                          "loses per pose to ten lines of trigonometry."))
+    return (text + "; per pose it is not the fastest on " + word_list(
+        [f"{_short(g)} ({f['network']} takes {r:.2f} times as long)" for g, r, f in slower])
+        + ". Where a network is faster per pose than the closed form, it still has to be trained, and it errs "
+          "where the closed form does not.")
