@@ -1,6 +1,7 @@
 import json
 
-from notebook_outputs import differences, sanitizers
+import pytest
+from notebook_outputs import ROOT, CellClass, differences, load_classes, needed_rtol, sanitizers, split_numbers
 
 
 def _nb(path, cells):
@@ -45,3 +46,66 @@ def test_a_stream_split_over_messages_is_compared_whole(tmp_path):
     assert differences(whole, split) == []
     (found,) = differences(whole, other)
     assert "b 3" in found
+
+
+def _stream(text):
+    return [{"output_type": "stream", "name": "stdout", "text": text}]
+
+
+def _pair(tmp_path, committed, executed, cell_id="x1"):
+    a = _nb(tmp_path / "nb.ipynb", [dict(_cell("print(x)", _stream(committed)), id=cell_id)])
+    (tmp_path / "run").mkdir(exist_ok=True)
+    b = _nb(tmp_path / "run" / "nb.ipynb", [dict(_cell("print(x)", _stream(executed)), id=cell_id)])
+    return a, b
+
+
+def test_numbers_are_split_from_words():
+    words, numbers = split_numbers("q1 of fig5b: 0.5e-3 mm, \u22122 and 10x at 1.\n  next")
+    assert numbers == ["0.5e-3", "\u22122", "1."]
+    assert words == ["q1 of fig5b: ", " mm, ", " and 10x at ", " next"]
+
+
+def test_needed_rtol_allows_the_last_printed_digit():
+    assert needed_rtol("0.001949", "0.001950") == 0.0          # one unit in the last digit
+    assert needed_rtol("0.001949", "0.001952") == pytest.approx(2e-6 / 0.001952)
+    assert needed_rtol("4", "5") == pytest.approx(0.2)           # integers have no print slack
+    assert needed_rtol("1.5e-03", "1.5e-03") == 0.0
+    assert needed_rtol("nan", "nan") == 0.0
+
+
+@pytest.mark.parametrize("kind, rtol, executed, ok", [
+    ("exact", 0, "MSE 0.001949 after 4 of 20\n", True),
+    ("exact", 0, "MSE  0.001949\nafter 4 of 20", True),          # layout only
+    ("exact", 0, "MSE 0.001950 after 4 of 20\n", False),
+    ("robust", 1e-5, "MSE 0.001950 after 4 of 20\n", True),
+    ("robust", 1e-5, "MSE 0.001953 after 4 of 20\n", False),
+    ("robust", 1e-2, "MSE 0.001953 after 5 of 20\n", False),     # a count moved: more than 1 %
+    ("rounding", 0, "MSE 0.9 after 19 of 20\n", True),
+    ("rounding", 0, "MSE 0.001949 after 4 of 20 (not reached)\n", False),
+])
+def test_each_class_compares_as_declared(tmp_path, kind, rtol, executed, ok):
+    a, b = _pair(tmp_path, "MSE 0.001949 after 4 of 20\n", executed)
+    classes = {("nb", "x1"): CellClass(kind, rtol, "test")}
+    found = differences(a, b, sanitizers(), classes)
+    assert (found == []) is ok, found
+
+
+def test_classes_file_is_checked(tmp_path):
+    bad = tmp_path / "c.toml"
+    bad.write_text('[nb]\nx1 = { class = "loose", why = "w" }\n')
+    with pytest.raises(ValueError, match="class='loose' must be one of"):
+        load_classes(bad)
+    bad.write_text('[nb]\nx1 = { class = "robust", rtol = 1e-6 }\n')
+    with pytest.raises(ValueError, match="say why"):
+        load_classes(bad)
+    bad.write_text('[nb]\nx1 = { class = "robust", why = "w" }\n')
+    with pytest.raises(ValueError, match="rtol"):
+        load_classes(bad)
+
+
+def test_the_declared_classes_name_cells_that_exist():
+    for (notebook, cell_id), cls in load_classes().items():
+        path = ROOT / "notebooks" / f"{notebook}.ipynb"
+        assert path.exists(), f"compare.toml names {notebook}, which is not a chapter"
+        ids = {c.get("id") for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"}
+        assert cell_id in ids, f"compare.toml: {notebook} has no code cell {cell_id!r}"

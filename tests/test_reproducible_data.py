@@ -118,3 +118,11 @@ def test_leg_lengths_are_the_exact_ones_within_a_few_ulps():
             worst = max(worst, float(abs(mpmath.mpf(got) - ex)) / _ulp(got))
     # Measured: at most 1.02 ulp (each q is about a dozen rounded operations from its pose).
     assert worst <= 4, worst
+
+
+def test_the_digest_sentence_says_whether_it_is_the_pinned_data_set():
+    assert "the pinned data set of the chapters" in data.digest_sentence(data.PAPER_FIT_SHA256)
+    other = data.digest_sentence("0" * 64)
+    assert other.startswith("SHA-256 `" + "0" * 64 + "`: not the pinned data set")
+    with pytest.raises(ValueError, match="64 hex digits"):
+        data.digest_sentence("abc")

@@ -34,6 +34,7 @@ __all__ = [
     "dividerand",
     "make_dataset",
     "write_dataset",
+    "digest_sentence",
     "read_dataset",
     "split_arrays",
 ]
@@ -117,6 +118,21 @@ def write_dataset(df: pd.DataFrame, path: str | Path) -> str:
     path.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(path, index=False, float_format="%.17g", lineterminator="\n")
     return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def digest_sentence(digest: str) -> str:
+    """What a data set's SHA-256 says: whether it is the pinned data set of the chapters
+    (:data:`PAPER_FIT_SHA256`), and why its bits are the same on every machine."""
+    if not isinstance(digest, str) or len(digest) != 64:
+        raise ValueError(f"digest={digest!r:.80} must be a SHA-256 as 64 hex digits")
+    why = ("the trajectory and the kinematics round every step either correctly (τ³, cos and sin from exact "
+           "or 200-bit arithmetic) or as one IEEE operation in a fixed order, so no CPU feature, vector "
+           "library or C library changes a bit")
+    if digest == PAPER_FIT_SHA256:
+        return (f"SHA-256 `{digest}`: the pinned data set of the chapters (`data.PAPER_FIT_SHA256`, checked by "
+                f"the tests also under other CPUs' numerics), the same bits on every machine: {why}.")
+    return (f"SHA-256 `{digest}`: not the pinned data set (other parameters than the chapters'), but computed "
+            f"the same way, the same bits on every machine: {why}.")
 
 
 def read_dataset(path: str | Path) -> pd.DataFrame:
