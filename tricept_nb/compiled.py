@@ -27,6 +27,7 @@ except ImportError as err:  # pragma: no cover - numba is an optional extra of t
     raise ImportError("tricept_nb.compiled needs numba: pip install 'tricept_nb[compiled]'") from err
 
 from .bench import best_time
+from .book import word_list
 from .geometry import PRESETS, TriceptGeometry
 from .kinematics import inverse_kinematics
 from .speed import (
@@ -41,7 +42,8 @@ from .speed import (
 )
 from .validation import check_choice, check_count, check_geometry, check_seed
 
-__all__ = ["compiled_closed_form", "compiled_mlp", "compiled_rbf", "compiled_speed_table", "compiled_speed_report"]
+__all__ = ["compiled_closed_form", "compiled_mlp", "compiled_rbf", "compiled_speed_table", "compiled_speed_report",
+           "compiled_beside_python", "compiled_verdict"]
 
 _S3 = math.sqrt(3.0)
 
@@ -239,3 +241,86 @@ def compiled_speed_report(geometry_preset: str, n_batch: int = 10**6, seed: int 
     seed = check_seed(seed)
     mlp, rbf = trained_pair(geometry, seed)
     return compiled_speed_table(geometry, mlp, rbf, n_batch=n_batch, seed=seed)
+
+
+_CLOSED = "closed form (10)-(12)"
+#: What each network computes per pose, beside its ratio in the verdict.
+_COST = {"MLP 3-5-3": ("MLP", "five `tanh`"), "RBF 20 neurons": ("RBF", "twenty `exp`")}
+
+
+def compiled_beside_python(tables: dict, python: dict, n_batch: int) -> pd.DataFrame:
+    """Per geometry and method, the compiled times of :func:`compiled_speed_report` beside the
+    Python times of :func:`tricept_nb.speed.speed_report`, per pose [µs], with the ratios to
+    the closed form in the same setting."""
+    n_batch = check_count(n_batch, "n_batch")
+    rows = []
+    for g, compiled in tables.items():
+        c, p = compiled.set_index("method"), python[g].set_index("method")
+        batch = [col for col in p.columns if col.endswith("poses [s]")][0]
+        for m in c.index:
+            rows.append({"geometry": g, "method": m,
+                         "compiled, one call [µs]": c.loc[m, "one call [µs]"],
+                         "compiled, in a loop [µs/pose]": c.loc[m, "in a compiled loop [ns/pose]"] / 1000,
+                         "loop vs closed form": c.loc[m, "vs closed form (loop)"],
+                         "Python, one pose [µs]": p.loc[m, "one pose [µs]"],
+                         "numpy batch [µs/pose]": p.loc[m, batch] / n_batch * 1e6,
+                         "batch vs closed form": p.loc[m, "vs closed form (batch)"]})
+    return pd.DataFrame(rows)
+
+
+def compiled_verdict(table: pd.DataFrame, errors: pd.DataFrame, *, reference: str = "machine_size") -> str:
+    """Chapter 13's verdict, each sentence chosen by the times and errors it states.
+
+    Parameters
+    ----------
+    table : DataFrame
+        :func:`compiled_beside_python`.
+    errors : DataFrame
+        Largest error [mm] over the box, one row per method, one column per geometry.
+    reference : str
+        The geometry the verdict states first (the first of ``table`` where it has none).
+
+    Returns
+    -------
+    str
+        Markdown: whether the speed claim holds compiled (some network faster than the closed
+        form in the compiled loop), the costs, whether one call is dominated by the call, and
+        what the networks' accuracy buys.
+    """
+    geometries = list(dict.fromkeys(table["geometry"]))
+    g0 = reference if reference in geometries else geometries[0]
+    at = {g: table[table["geometry"] == g].set_index("method") for g in geometries}
+    nets = [m for m in at[g0].index if m != _CLOSED]
+    faster = sorted({m for g in geometries for m in nets if at[g].loc[m, "loop vs closed form"] < 1})
+    where = "the machine-size platform" if g0 == "machine_size" else f"`{g0}`"
+    closed = at[g0].loc[_CLOSED]
+    speedup = closed["numpy batch [µs/pose]"] / closed["compiled, in a loop [µs/pose]"]
+    text = [f"**Verdict: in compiled code the speed claim {'holds' if faster else 'does not hold'}.**"]
+    text.append(f"Compiled, the closed form costs about {1000 * closed['compiled, in a loop [µs/pose]']:.0f} ns per "
+                f"pose in a loop on {where} — " + (f"{speedup:.1f} times less than" if speedup > 1 else
+                                                    f"{1 / speedup:.1f} times more than") + " vectorized numpy — and "
+                + word_list([(f"the {_COST[m][0]} ({_COST[m][1]}) " if m in _COST else f"{m} ")
+                             + f"{at[g0].loc[m, 'loop vs closed form']:.1f} times as much" for m in nets])
+                + "".join(f" (on `{g}`: " + word_list([f"{at[g].loc[m, 'loop vs closed form']:.1f}" for m in nets]) + ")"
+                          for g in geometries if g != g0) + ".")
+    one = table["compiled, one call [µs]"]
+    text.append(f"One pose per call from Python costs {one.min():.2f}–{one.max():.2f} µs "
+                + ("whichever is computed: the call, not the arithmetic." if one.max() < 2 * one.min()
+                   else "depending on what is computed: the arithmetic shows through the call."))
+    exact = float(errors.loc[_CLOSED, g0]) <= 1e-9
+    misses = "the networks miss by up to " + word_list(
+        [f"{errors.loc[m, g0]:.3g} mm ({_COST.get(m, (m,))[0]})" for m in nets])
+    closed_words = ("where the closed form is exact" if exact
+                    else f"where the closed form errs by {errors.loc[_CLOSED, g0]:.1e} mm")
+    if not faster:
+        text.append(f"And the networks buy nothing for their cost: on {where} {misses}, {closed_words}.")
+        text.append("Where a controller would use it, the closed form is both faster and right."
+                    if exact else "Where a controller would use it, the closed form is the faster.")
+    else:
+        text.append(f"What {word_list(faster)} {'gains' if len(faster) == 1 else 'gain'} in time "
+                    f"{'it pays' if len(faster) == 1 else 'they pay'} in accuracy: "
+                    f"on {where} {misses}, {closed_words}.")
+        text.append(f"Where a controller would use it, {word_list(faster)} "
+                    f"{'is' if len(faster) == 1 else 'are'} faster than the closed form"
+                    + (", which alone is right." if exact else "."))
+    return " ".join(text)
