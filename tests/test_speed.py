@@ -1,4 +1,5 @@
 import numpy as np
+import pandas as pd
 from numpy.testing import assert_allclose
 
 from tricept_nb import TriceptGeometry, inverse_kinematics, speed
@@ -61,3 +62,32 @@ def test_random_workspace_poses_in_box():
     x = speed.random_workspace_poses(1000, seed=1)
     assert x.shape == (1000, 3)
     assert np.abs(x[:, :2]).max() <= 0.5027 and 426 <= x[:, 2].min() and x[:, 2].max() <= 634
+
+
+def _speed_table(one=(1.10, 1.64), batch=(2.07, 3.42), general=(25.0, 4.2), closed_error=2.3e-13):
+    rows = [("closed form (10)-(12)", 2.37, 1.0, 0.093, 1.0, closed_error),
+            ("inverse_kinematics (checked, general)", 2.37 * general[0], general[0], 0.093 * general[1], general[1], 0.0),
+            ("MLP 3-5-3", 2.37 * one[0], one[0], 0.093 * batch[0], batch[0], 0.36),
+            ("RBF 20 neurons", 2.37 * one[1], one[1], 0.093 * batch[1], batch[1], 10.8)]
+    return pd.DataFrame(rows, columns=["method", "one pose [µs]", "vs closed form (one)", "1e+06 poses [s]",
+                                       "vs closed form (batch)", "max |error| [mm]"])
+
+
+def test_speed_verdict_when_the_closed_form_wins():
+    text = speed.speed_verdict(_speed_table())
+    assert text.startswith("**Verdict: differs.** The speed claim does not hold.")
+    assert "take 2.4 – 3.9 µs in Python (the table), within a factor of 1.64 of each other, the closed form the fastest" in text
+    assert "the closed form is exact while the networks err" in text
+    assert "vectorized closed form is faster than every network's `predict`" in text
+    assert "slower than the bare formula but still exact." in text
+    assert text.endswith("the forward direction (chapter 9).")
+
+
+def test_speed_verdict_when_a_network_wins():
+    text = speed.speed_verdict(_speed_table(one=(0.9, 1.64), batch=(0.8, 3.42), general=(25.0, 0.9), closed_error=1e-6))
+    assert text.startswith("**Verdict: reproduced.** The speed claim holds.")
+    assert "and MLP 3-5-3 is the faster" in text and "the closed form the fastest" not in text
+    assert "the closed form errs by 1.00e-06 mm" in text and "is exact" not in text
+    assert "slower than the `predict` of MLP 3-5-3" in text
+    assert "as fast as or faster than the bare formula and exact." in text
+    assert "forward direction" not in text

@@ -29,7 +29,7 @@ from .validation import (
 )
 
 __all__ = ["closed_form_single", "closed_form_batch", "mlp_single", "rbf_single", "ScaledModel",
-           "random_workspace_poses", "trained_pair", "speed_report", "speed_table"]
+           "random_workspace_poses", "trained_pair", "speed_report", "speed_table", "speed_verdict"]
 
 _S3 = math.sqrt(3.0)
 
@@ -285,3 +285,53 @@ def speed_report(geometry_preset: str, n_batch: int = 10**6, seed: int = 0) -> p
     mlp, rbf = trained_pair(geometry, seed)
     # One-pose timings use the first 2000 poses of the batch, or all of a smaller one.
     return speed_table(geometry, mlp, rbf, n_batch=n_batch, n_single=min(2000, n_batch), seed=seed)
+
+
+def speed_verdict(table: pd.DataFrame) -> str:
+    """Chapter 6's verdict on the paper's speed claim, each sentence chosen by the times and
+    errors of :func:`speed_report` it states.
+
+    The claim holds if a network is faster than the closed form (10)–(12), one pose at a time
+    or in a batch; the closed form is called exact where it errs by at most 1e-9 mm.
+    """
+    from .book import word_list
+    from .verdicts import claim_verdict
+
+    closed_name, general_name = "closed form (10)-(12)", "inverse_kinematics (checked, general)"
+    t = table.set_index("method")
+    nets = [m for m in t.index if m not in (closed_name, general_name)]
+    if closed_name not in t.index or not nets:
+        raise ValueError("table must hold the closed form and at least one network (speed_report's rows)")
+    faster_one = [m for m in nets if t.loc[m, "vs closed form (one)"] < 1]
+    faster_batch = [m for m in nets if t.loc[m, "vs closed form (batch)"] < 1]
+    holds = bool(faster_one or faster_batch)
+    bare = t.drop(index=general_name, errors="ignore")["one pose [µs]"]
+    exact = float(t.loc[closed_name, "max |error| [mm]"]) <= 1e-9
+    text = [f"**Verdict: {claim_verdict(holds)}.** The speed claim {'holds' if holds else 'does not hold'}. "
+            "The closed form (10)–(12), correctly derived, costs four trigonometric functions, three square roots "
+            "and a few dozen multiplications; the 3-5-3 network costs five `tanh` and about fifty multiply–adds, "
+            "and the RBF network twenty `exp` and a few multiply–adds for each of them."]
+    one = (f"For one pose the closed form and the networks take {bare.min():.1f} – {bare.max():.1f} µs in Python "
+           f"(the table), within a factor of {bare.max() / bare.min():.2f} of each other")
+    one += (f", and {word_list(faster_one)} {'is' if len(faster_one) == 1 else 'are'} the faster" if faster_one
+            else ", the closed form the fastest")
+    one += (", and the closed form is exact while the networks err by the amounts in the second table — which "
+            "over the whole workspace, away from the trajectory they were trained on, is far larger than on the "
+            "test rows of chapters 3–5." if exact else
+            f"; the closed form errs by {t.loc[closed_name, 'max |error| [mm]']:.2e} mm, the networks by the "
+            "amounts in the second table.")
+    text.append(one)
+    text.append("For $10^6$ poses the vectorized closed form is " + (
+        "faster than every network's `predict`" if not faster_batch else
+        f"slower than the `predict` of {word_list(faster_batch)}") + " (the last column of the first table).")
+    if general_name in t.index:
+        slower = t.loc[general_name, "vs closed form (batch)"] > 1
+        general_exact = float(t.loc[general_name, "max |error| [mm]"]) <= 1e-9
+        text.append("The general `inverse_kinematics` (input checks, joint positions, norms) is "
+                    + ("slower than" if slower else "as fast as or faster than") + " the bare formula"
+                    + (" but still exact." if general_exact and slower else " and exact." if general_exact
+                       else f", and differs from it by up to {t.loc[general_name, 'max |error| [mm]']:.2e} mm."))
+    text.append("A network can only pay off where the kinematics has no closed form: the forward direction "
+                "(chapter 9)." if not holds else "What a network gains in time it loses in accuracy, which the "
+                "closed form does not.")
+    return " ".join(text)
