@@ -21,7 +21,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # RERUN=1: execute every notebook, build the book and run every check, whatever ran before.
 export RERUN
 
-.PHONY: install test test-unit test-book test-html test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench readme lint lab clean FORCE
+.PHONY: install test test-unit test-book test-html test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -141,6 +141,13 @@ browser-check: install
 
 bench: install
 	$(BIN)/python benchmarks/run_all.py
+
+# Every chapter again under other CPUs' numerics (OpenBLAS kernels, numpy without AVX-512 or
+# AVX2, libm without FMA), each in build/variants/NAME, compared with the committed outputs as
+# make test compares them; prints what each cell needed (tests/variants.py). About 6 min a
+# variant on two cores. VARIANT_ARGS="--variants openblas-prescott --notebooks 03,04" narrows it.
+variants: install
+	$(BIN)/python tests/variants.py --check $(VARIANT_ARGS)
 
 # Rewrite the README's headline results from the report (the chapters' cached results).
 readme: install

@@ -43,6 +43,8 @@ VARIANTS = {
     "numpy-avx2": {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR"},
     "numpy-x86-v2": {"NPY_DISABLE_CPU_FEATURES": "X86_V3 X86_V4 AVX512_ICL AVX512_SPR"},
     "libm-no-fma": {"GLIBC_TUNABLES": "glibc.cpu.hwcaps=-AVX2,-FMA"},
+    # An AVX2 machine without AVX-512, as OpenBLAS and numpy see one (the kernel OpenBLAS picks there).
+    "avx2-machine": {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR", "OPENBLAS_CORETYPE": "Haswell"},
 }
 OUT = ROOT / "build" / "variants"
 REPORT = "10_report"
