@@ -54,3 +54,11 @@ def test_the_same_animation_gives_the_same_bytes(poses):
     a = animation_html(mechanism_animation(poses, g, n_frames=2))
     b = animation_html(mechanism_animation(poses, g, n_frames=2))
     assert a == b
+
+
+def test_passive_leg_finding_on_both_sides():
+    from tricept_nb.animation import passive_leg_finding
+
+    assert "up to 37.2 mm apart: which model Eq. (8) describes is not a detail" in passive_leg_finding(37.2)
+    small = passive_leg_finding(0.004)
+    assert "within 0.004 mm of each other" in small and "up to" not in small and "not a detail" not in small

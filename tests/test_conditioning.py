@@ -115,3 +115,56 @@ def test_figures_draw_the_data(random_poses):
 def test_bad_input_names_the_parameter(call, match):
     with pytest.raises((ValueError, TypeError), match=match):
         call()
+
+
+def _summary(rows):
+    return pd.DataFrame(rows, columns=["geometry", "κ min", "κ median", "κ 99 %", "κ max", "share κ > 100",
+                                       "det J changes sign"])
+
+
+SUMMARY = _summary([("paper_fit", 2100, 2510, 3240, 3570, 1.0, "no"),
+                    ("extremes_fit", 173, 757, 4e4, 2.2e6, 1.0, True),
+                    ("machine_size", 5, 5.71, 8.15, 9.84, 0.0, "no"),
+                    ("fit a = 84.7 mm", 27.7, 159, 8e3, 1.6e6, 0.67, "yes")])
+
+
+def test_conditioning_finding_names_each_kind():
+    levels = {"paper_fit": None, "extremes_fit": 518.9, "machine_size": None, "fit a = 84.7 mm": 600.0}
+    text = co.conditioning_finding(SUMMARY, levels)
+    assert text.startswith("Three different machines.")
+    assert "The **machine-size** platform is well conditioned everywhere (median $\\kappa$ = 5.71, at most 9.84)" in text
+    assert "is uniformly ill-conditioned (median 2510, at least 2100) without being singular" in text
+    assert "is cut by a singular surface: for a level platform it lies at $a c + b d = 0$, c = 518.9 mm" in text
+    assert "other machine-like solution is cut the same way, higher in the stroke." in text
+    # Across each threshold: κ max 10.1 is no longer well conditioned, κ min 99 no longer uniformly ill.
+    other = _summary([("machine_size", 5, 6, 9, 10.1, 0.0, "no"), ("paper_fit", 99, 2510, 3240, 3570, 0.99, "no"),
+                      ("fit", 27.7, 159, 8e3, 1.6e6, 0.67, "yes")])
+    text = co.conditioning_finding(other, {"machine_size": None, "paper_fit": None, "fit": 400.0})
+    assert "well conditioned" not in text and "uniformly ill-conditioned" not in text and "different machines" not in text
+    assert "ranges from $\\kappa$ = 5 to 10.1" in text and "cut the same way." in text
+
+
+def _per_pose(leg, pose):
+    return pd.DataFrame({"κ": [1.0, 2.0], "MLP |δq| [mm]": [0.0, leg], "MLP pose error [mm]": [0.0, pose]})
+
+
+def test_conditioning_verdict_on_both_sides():
+    corr = pd.DataFrame([("paper_fit", 0.05, 0.5, 0.1), ("extremes_fit", -0.2, 0.4, 0.0), ("machine_size", 0.6, 0.7, 0.8)],
+                        columns=["geometry", "MLP |δq| [mm]", "MLP pose error [mm]", "κ with largest tilt"])
+    per_pose = {"paper_fit": _per_pose(0.4, 50.0), "extremes_fit": _per_pose(3.0, 900.0),
+                "machine_size": _per_pose(30.0, 40.0)}
+    text = co.conditioning_verdict(SUMMARY.iloc[:3], corr, per_pose)
+    assert text.startswith("**Verdict.** The leg errors the paper reports do not track the conditioning by themselves: "
+                           "on the extremes-only fit of chapter 2 the MLP's leg error is slightly anticorrelated")
+    assert "the pose error it causes correlated with $\\kappa$ (ρ = +0.40)" in text and "reaches 900 mm" in text
+    assert "amplified without bound" in text
+    assert "but there $\\kappa$ stays below 10 and grows with the tilt" in text
+    assert "every pose is ill-conditioned ($\\kappa \\ge$ 2100)" in text and "its MLP, sub-millimetre in the legs" in text
+    assert text.endswith("not the network, sets the bound.")
+    corr["MLP |δq| [mm]"] = [0.5, 0.4, 0.6]
+    corr["κ with largest tilt"] = [0.1, 0.0, 0.2]
+    per_pose = {"paper_fit": _per_pose(2.0, 5.0), "extremes_fit": _per_pose(3.0, 20.0), "machine_size": _per_pose(30.0, 40.0)}
+    text = co.conditioning_verdict(SUMMARY.iloc[:3], corr, per_pose)
+    assert "grow with the conditioning on every geometry here" in text and "amplified without bound" not in text
+    assert "the conditioning cannot amplify the leg error much" in text and "up to 2 mm in the legs" in text
+    assert text.endswith("in the pose.")

@@ -20,7 +20,7 @@ from .paths import figures_dir
 from .validation import check_choice, check_count, check_geometry
 
 __all__ = ["mechanism_animation", "animation_html", "motion_html", "save_animation", "save_html", "offline_player",
-           "MAX_FRAMES"]
+           "MAX_FRAMES", "passive_leg_finding"]
 
 #: Frames at most: each is a PNG inside the page.
 MAX_FRAMES = 200
@@ -164,3 +164,14 @@ def save_animation(anim: FuncAnimation, name: str) -> tuple[Path, str]:
     if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
         raise ValueError(f"name={name!r} must be a plain file stem such as 'mechanism_motion'")
     return save_html(html, name), html
+
+
+def passive_leg_finding(gap: float, *, negligible: float = 0.01) -> str:
+    """Chapter 14's closing sentence: how far apart the two passive-leg models put the legs
+    along the trajectory (``gap``, the largest difference [mm]); below ``negligible`` mm the
+    choice is said not to matter on this geometry."""
+    if gap <= negligible:
+        return (f"Along this trajectory the two passive-leg models ask for leg lengths within {gap:.2g} mm of each "
+                "other: on this geometry the choice of Eq. (8)'s model hardly shows (chapter 1 says where it does).")
+    return (f"Along this trajectory the two passive-leg models ask for leg lengths up to {gap:.1f} mm apart: which "
+            "model Eq. (8) describes is not a detail (chapter 1).")

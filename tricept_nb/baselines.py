@@ -27,7 +27,8 @@ from .rbf import NewRBRegressor
 from .speed import random_workspace_poses
 from .validation import check_choice, check_count, check_int, check_real, check_seed
 
-__all__ = ["RBFInterpolatorRegressor", "baseline_models", "compare_baselines"]
+__all__ = ["RBFInterpolatorRegressor", "baseline_models", "compare_baselines", "PAPER_NETWORKS", "trajectory_findings",
+           "box_verdict"]
 
 
 #: Kernels of ``scipy.interpolate.RBFInterpolator``.
@@ -128,3 +129,86 @@ def compare_baselines(geometry_preset: str, seed: int = 0, n_box: int = 20000,
             "fit [s]": fit_s, f"predict {len(split.x_test)} [s]": predict_s,
         })
     return pd.DataFrame(rows)
+
+
+#: The paper's two networks, as :func:`baseline_models` names them.
+PAPER_NETWORKS = ("paper MLP 3-5-3 (LM)", "paper RBF (newrb, 20)")
+
+
+def _by_model(table: pd.DataFrame) -> pd.DataFrame:
+    return table.set_index("model")
+
+
+def trajectory_findings(tables: dict, geometries) -> str:
+    """Chapter 8's findings on the models trained on the trajectory, each sentence chosen by
+    the scores it states.
+
+    Parameters
+    ----------
+    tables : dict of (str, str) to DataFrame
+        :func:`compare_baselines` per ``(geometry, training)``; the ``"trajectory"`` ones are read.
+    geometries : sequence of str
+    """
+    from .book import word_list
+
+    lines, poly_wins, plate_wins = [], [], []
+    for g in geometries:
+        t = _by_model(tables[(g, "trajectory")])
+        net = t.loc[list(PAPER_NETWORKS), "test MSE"].min()
+        poly = t.loc["polynomial, degree 4", "test MSE"]
+        plate = t.loc["RBFInterpolator (thin plate)", "test MSE"]
+        decades = float(np.log10(net / poly))
+        poly_wins.append(decades > 0)
+        plate_wins.append(plate < poly)
+        box = t["max |error| box [mm]"]
+        lines.append(f"- **{g}**: on the test rows the degree-4 polynomial's MSE is {abs(decades):.1f} decades "
+                     f"{'below' if decades > 0 else 'above'} the better network's; over the box the models trained on "
+                     f"the trajectory miss by {box.min():.2g} – {box.max():.3g} mm.")
+    where = "" if all(poly_wins) or not any(poly_wins) else " on " + word_list(
+        [g for g, w in zip(geometries, poly_wins, strict=True) if w])
+    if any(poly_wins):
+        claim = (f"a polynomial of degree 4 (a least-squares fit of $35$ coefficients per leg, every monomial of degree "
+                 f"up to four in three variables, in milliseconds) is more accurate than either network{where}, by "
+                 "the decades above, and the exact thin-plate interpolant "
+                 + ("more so still." if all(plate_wins) else "not everywhere more so."))
+    else:
+        claim = ("the better network is more accurate than a polynomial of degree 4 (a least-squares fit of $35$ "
+                 "coefficients per leg), by the decades above.")
+    paragraph = ("On the test rows — which lie on the same trajectory as the training rows — " + claim
+                 + " Over the whole workspace the picture turns: the trajectory is a star of single-axis strokes and "
+                 "two diagonals, and away from it every model extrapolates, with the largest errors the lines above "
+                 "give. The paper's test split, drawn from the same trajectory, cannot see any of this.")
+    return "\n".join(lines) + "\n\n" + paragraph
+
+
+def box_verdict(tables: dict, geometries) -> str:
+    """Chapter 8's verdict: whether the paper's networks are the best tool when every model is
+    trained on random poses of the box, by the largest error over the box.
+
+    Parameters are those of :func:`trajectory_findings`; the ``"box"`` tables are read.
+    """
+    from .book import word_list
+    from .verdicts import claim_verdict
+
+    lines, nets_best = [], []
+    for g in geometries:
+        box = _by_model(tables[(g, "box")])["max |error| box [mm]"]
+        others = box.drop(list(PAPER_NETWORKS))
+        best, net = others.idxmin(), box[list(PAPER_NETWORKS)].idxmin()
+        decades = float(np.log10(box[net] / others.min()))
+        nets_best.append(decades <= 0)
+        head = f"- **{g}**, trained on random poses of the box: "
+        lines.append(head + (f"{best} misses by at most {others.min():.2g} mm over the box, the better network by "
+                             f"{box[net]:.2g} mm ({decades:.1f} decades)." if decades > 0 else
+                             f"the better network ({net}) misses by at most {box[net]:.2g} mm over the box, the best "
+                             f"other model ({best}) by {others.min():.2g} mm ({-decades:.1f} decades)."))
+    if not any(nets_best):
+        claim = "The paper's networks are not the best tool."
+    elif all(nets_best):
+        claim = "The paper's networks are the best of these tools."
+    else:
+        claim = ("The paper's networks are the best tool only on "
+                 + word_list([g for g, b in zip(geometries, nets_best, strict=True) if b]) + ".")
+    return (f"**Verdict: {claim_verdict(all(nets_best))}.** {claim}\n\n" + "\n".join(lines)
+            + "\n\nThe exact closed form needs no fitting at all. The larger lesson is the data: a trajectory is not "
+              "a training set for a workspace.")

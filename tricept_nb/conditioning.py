@@ -37,7 +37,8 @@ from .validation import (
 
 __all__ = ["CHARACTERISTIC_LENGTH", "homogeneous_jacobian", "condition_numbers", "condition_slices",
            "conditioning_summary", "surrogate_pose_errors", "error_bins", "error_correlations",
-           "conditioning_study"]
+           "conditioning_study", "WELL_CONDITIONED", "ILL_CONDITIONED", "conditioning_finding",
+           "conditioning_verdict"]
 
 #: L [mm]: a tilt δθ counts as the displacement L·δθ; the middle of the c stroke of Table 1,
 #: the distance of the platform from the base.
@@ -256,3 +257,147 @@ def conditioning_study(geometry_preset: str, n_box: int = 20000, n_grid: int = 6
     per_pose = surrogate_pose_errors(poses, geometry, {"MLP": mlp, "RBF": rbf})
     return {"slices": condition_slices(geometry, n_grid=n_grid), "per_pose": per_pose,
             "bins": error_bins(per_pose), "correlations": error_correlations(per_pose)}
+
+
+#: Where κ counts as well and as ill conditioned, in the verdicts of chapter 11.
+WELL_CONDITIONED = 10.0
+ILL_CONDITIONED = 100.0
+_COUNT = {2: "Two", 3: "Three", 4: "Four", 5: "Five"}
+
+
+def _name(geometry: str) -> str:
+    return {"machine_size": "the **machine-size** platform", "paper_fit": "the **reconstructed `paper_fit`**",
+            "extremes_fit": "the **extremes-only fit of chapter 2**"}.get(geometry, f"`{geometry}`")
+
+
+def _kind(row) -> str:
+    """``"singular"``, ``"well"``, ``"ill"`` or ``"mixed"``: one row of :func:`conditioning_summary`."""
+    if row["det J changes sign"] in (True, "yes"):
+        return "singular"
+    if row["κ max"] < WELL_CONDITIONED:
+        return "well"
+    if row["κ min"] > ILL_CONDITIONED:
+        return "ill"
+    return "mixed"
+
+
+def conditioning_finding(summary: pd.DataFrame, levels: dict, presets=PRESETS) -> str:
+    """Chapter 11's reading of κ over the box, each clause chosen by the numbers it states.
+
+    Parameters
+    ----------
+    summary : DataFrame
+        :func:`conditioning_summary`, the presets first, then chapter 2's other machine-like
+        reconstructions.
+    levels : dict of str to float or None
+        Per row of ``summary``, the stroke c [mm] of the level-platform singularity inside the
+        workspace (``singularity_report(...)["c_level"]``), or None.
+    presets : sequence of str
+        The rows that are presets; the others are described together.
+    """
+    rows = {r["geometry"]: r for r in summary.to_dict("records")}
+    mine = [g for g in rows if g in presets]
+    others = [g for g in rows if g not in presets]
+    kinds = {g: _kind(rows[g]) for g in rows}
+    text = []
+    if len(mine) > 1 and len({kinds[g] for g in mine}) == len(mine):
+        text.append(f"{_COUNT.get(len(mine), len(mine))} different machines.")
+    for g in mine:
+        r, kind = rows[g], kinds[g]
+        if kind == "well":
+            text.append(f"{_name(g).capitalize()} is well conditioned everywhere (median $\\kappa$ = "
+                        f"{r['κ median']:.2f}, at most {r['κ max']:.2f}).")
+        elif kind == "ill":
+            text.append(f"{_name(g).capitalize()} is uniformly ill-conditioned (median {r['κ median']:.0f}, at "
+                        f"least {r['κ min']:.0f}) without being singular: its legs hardly feel a tilt, so leg lengths "
+                        "determine the stroke but barely the angles.")
+        elif kind == "singular":
+            where = (f": for a level platform it lies at $a c + b d = 0$, c = {levels[g]:.1f} mm, and tilting bends "
+                     "it across the slices" if levels.get(g) is not None else ", away from the level platform")
+            text.append(f"{_name(g).capitalize()} is cut by a singular surface{where}, where $\\kappa$ reaches "
+                        f"{r['κ max']:.3g}.")
+        else:
+            text.append(f"{_name(g).capitalize()} ranges from $\\kappa$ = {r['κ min']:.3g} to {r['κ max']:.3g} "
+                        f"(median {r['κ median']:.3g}) without a singular surface in the box.")
+    cut = [g for g in others if kinds[g] == "singular"]
+    if cut:
+        ref = [levels[g] for g in mine if kinds[g] == "singular" and levels.get(g) is not None]
+        higher = ref and all(levels.get(g) is not None and levels[g] > max(ref) for g in cut)
+        text.append(f"Chapter 2's other machine-like solution{'s are' if len(cut) > 1 else ' is'} cut the same way"
+                    + (", higher in the stroke." if higher else "."))
+    return " ".join(text)
+
+
+def _correlation_words(rho: float) -> str:
+    size = abs(rho)
+    if size <= 0.1:
+        return "uncorrelated with $\\kappa$"
+    degree = "slightly " if size < 0.3 else ""
+    return f"{degree}{'anti' if rho < 0 else ''}correlated with $\\kappa$"
+
+
+def conditioning_verdict(summary: pd.DataFrame, correlations: pd.DataFrame, per_pose: dict,
+                         network: str = "MLP") -> str:
+    """Chapter 11's verdict: whether the leg errors and the pose errors of ``network`` follow
+    the conditioning, per geometry, each clause chosen by the correlations and errors it states.
+
+    Parameters
+    ----------
+    summary : DataFrame
+        :func:`conditioning_summary` (its rows for the geometries of ``correlations``).
+    correlations : DataFrame
+        One row per geometry: ``geometry``, Spearman's ρ of each error with κ (the keys of
+        :func:`error_correlations`) and ``κ with largest tilt``.
+    per_pose : dict of str to DataFrame
+        Per geometry, :func:`conditioning_study`'s ``per_pose`` (the errors in mm).
+    network : str
+        ``"MLP"`` or ``"RBF"``.
+    """
+    leg, pose = f"{network} |δq| [mm]", f"{network} pose error [mm]"
+    kinds = {r["geometry"]: _kind(r) for r in summary.to_dict("records")}
+    rows = correlations.set_index("geometry")
+    order = sorted(rows.index, key=lambda g: ("singular", "well", "ill", "mixed").index(kinds[g]))
+    untracked = any(rows.loc[g, leg] <= 0.1 for g in order)
+    text = ["**Verdict.** The leg errors the paper reports "
+            + ("do not track the conditioning by themselves:" if untracked
+               else "grow with the conditioning on every geometry here:")]
+    amplified = False
+    for g in order:
+        rho_leg, rho_pose = float(rows.loc[g, leg]), float(rows.loc[g, pose])
+        max_leg, max_pose = float(per_pose[g][leg].max()), float(per_pose[g][pose].max())
+        amplified |= max_pose > 10 * max_leg
+        r = summary.set_index("geometry").loc[g]
+        if kinds[g] == "singular":
+            text.append(f"On {_name(g).replace('**', '')} the {network}'s leg error is {_correlation_words(rho_leg)} "
+                        f"(ρ = {rho_leg:+.2f}), the pose error it causes {_correlation_words(rho_pose)} "
+                        f"(ρ = {rho_pose:+.2f}), and that pose error reaches {max_pose:.3g} mm near the singular "
+                        f"surface, from leg errors of at most {max_leg:.2g} mm"
+                        + (": amplified without bound (to first order; so far from the pose, the linearization "
+                           "only says that the platform goes somewhere else entirely)." if max_pose > 10 * max_leg
+                           else "."))
+        elif kinds[g] == "well":
+            tilt = float(rows.loc[g, "κ with largest tilt"])
+            words = (f"On {_name(g).replace('**', '')} the {network}'s leg error is {_correlation_words(rho_leg)} "
+                     f"(ρ = {rho_leg:+.2f}) and its pose error {_correlation_words(rho_pose)} (ρ = {rho_pose:+.2f}), "
+                     f"but there $\\kappa$ stays below {WELL_CONDITIONED:g}")
+            if tilt > 0.3 and rho_leg > 0.1:
+                words += (" and grows with the tilt, which is also where the trajectory the networks were trained "
+                          "on is sparse ({doc}`chapter 8 <08_baselines>`): the correlation is the extrapolation's, "
+                          "not the conditioning's.")
+            else:
+                words += ": the conditioning cannot amplify the leg error much."
+            text.append(words)
+        elif kinds[g] == "ill":
+            legs = "sub-millimetre" if max_leg < 1 else f"up to {max_leg:.2g} mm"
+            text.append(f"On {_name(g).replace('**', '')}, every pose is ill-conditioned ($\\kappa \\ge$ "
+                        f"{r['κ min']:.0f}), so any leg error is magnified in the pose: its {network}, {legs} in the "
+                        f"legs, misplaces the platform by up to {max_pose:.3g} mm in this measure.")
+        else:
+            text.append(f"On {_name(g).replace('**', '')} the {network}'s leg error is {_correlation_words(rho_leg)} "
+                        f"(ρ = {rho_leg:+.2f}), its pose error {_correlation_words(rho_pose)} (ρ = {rho_pose:+.2f}), "
+                        f"up to {max_pose:.3g} mm.")
+    text[1] = text[1][0].lower() + text[1][1:]
+    text.append("A surrogate's accuracy has to be stated where it is used — in the pose — and there the "
+                "conditioning of the mechanism, not the network, sets the bound." if amplified else
+                "A surrogate's accuracy has to be stated where it is used — in the pose.")
+    return " ".join(text)

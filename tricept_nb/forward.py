@@ -24,7 +24,7 @@ from .trajectory import minmax_scaler
 from .validation import ParameterTypeError, check_choice, check_count, check_geometry, check_seed
 
 __all__ = ["pose_errors", "newton_summary", "singularity_bins", "Surrogate", "train_surrogates",
-           "surrogate_table", "fk_study"]
+           "surrogate_table", "fk_study", "MACHINING_ACCURACY_MM", "fk_findings"]
 
 
 def pose_errors(found: np.ndarray, truth: np.ndarray) -> np.ndarray:
@@ -158,3 +158,74 @@ def fk_study(geometry_preset: str, n_test: int = 2000, seed: int = 0) -> dict:
         "surrogates": surrogate_table(geometry, poses, train_surrogates(geometry, seed=seed)),
         "singularity": singularity_bins(geometry, poses),
     }
+
+
+#: Machining accuracy [mm]: a pose answer that misses by more is no answer.
+MACHINING_ACCURACY_MM = 0.01
+
+
+def _newton(study: dict, method: str = "Newton, default start"):
+    s = study["surrogates"]
+    return s[s["method"] == method].iloc[0]
+
+
+def _typical_det(study: dict) -> float:
+    return float(np.median(study["singularity"][["|det J| from", "to"]].to_numpy()))
+
+
+def fk_findings(studies: dict) -> str:
+    """Chapter 9's findings over :func:`fk_study` per preset (``machine_size``,
+    ``extremes_fit``, ``paper_fit``, whichever are given), each sentence chosen by the shares,
+    iterations and errors it states, and the conclusion they allow."""
+    lines = ["**Findings.**", ""]
+    guess_helps = None
+    if "machine_size" in studies:
+        s = studies["machine_size"]
+        n, table = _newton(s), s["surrogates"]
+        alone = table[table["method"].str.endswith(" alone")]
+        started = table[table["method"].str.startswith("Newton from")]
+        angle, c = alone["max angle error, same pose [rad]"].max(), alone["max c error, same pose [mm]"].max()
+        rounding = n["max angle error, same pose [rad]"] <= 1e-9 and n["max c error, same pose [mm]"] <= 1e-9
+        guess_helps = started["median iterations"].min() < n["median iterations"]
+        lines.append(
+            f"- *Machine-size platform*: Newton converges on {100 * n['converged']:.0f} % of the samples in at most "
+            f"{n['max iterations']:.0f} iterations (median {n['median iterations']:.0f})"
+            + (", to rounding," if rounding else ",") + f" with {100 * n['other assembly mode']:.0f} % in another "
+            f"assembly mode. The surrogates alone err by up to {angle:.1e} rad and {c:.2f} mm"
+            + (" — useless as an answer at machining accuracy —" if c > MACHINING_ACCURACY_MM else "")
+            + (f" but as a starting guess they take Newton's median from {n['median iterations']:.0f} to "
+               f"{started['median iterations'].min():.0f} iterations." if guess_helps else
+               f"; as a starting guess they do not lower Newton's median of {n['median iterations']:.0f} iterations."))
+    if "extremes_fit" in studies:
+        s = studies["extremes_fit"]
+        n, table = _newton(s), s["surrogates"]
+        alone = table[table["method"].str.endswith(" alone")]
+        other = float(n["other assembly mode"])
+        bins = s["singularity"]["other pose"].to_numpy()
+        if other > 0:
+            nearer = bins[0] > bins[-1]
+            lines.append(
+                f"- *The extremes-only fit*: a singularity crosses the workspace and {100 * other:.0f} % of the samples "
+                "converge to another pose with identical leg lengths"
+                + ("; the closer the true pose is to the singularity (small |det J|), the more often" if nearer else "")
+                + ". A surrogate cannot fix this: where q → pose is two-valued it averages the branches (angle errors "
+                f"up to {alone['max angle error, same pose [rad]'].max():.2f} rad). What decides the branch in "
+                "practice is continuity — start from the previous pose (`initial=`), as a controller does.")
+        else:
+            lines.append(f"- *The extremes-only fit*: Newton converges on {100 * n['converged']:.0f} % of the samples, "
+                         "none of them to another assembly mode.")
+    if "paper_fit" in studies and "machine_size" in studies:
+        ratio = _typical_det(studies["machine_size"]) / _typical_det(studies["paper_fit"])
+        lines.append(
+            f"- *The reconstructed paper geometry*: Newton converges on "
+            f"{100 * _newton(studies['paper_fit'])['converged']:.0f} % of the samples, "
+            + (f"but its typical |det J| is {ratio:.1e} times smaller than the machine-size platform's: a small error "
+               "in a leg moves the tilt that much more." if ratio > 1 else
+               f"and its typical |det J| is {1 / ratio:.2g} times the machine-size platform's.")
+            + (" The machine the paper's numbers describe could not hold its orientation." if ratio > 100 else ""))
+    if guess_helps is not None:
+        lines += ["", "A surrogate earns its place only as Newton's starting guess on a well-conditioned machine; as a "
+                  "replacement for the kinematics it is slower to build, less accurate and blind to assembly modes."
+                  if guess_helps else "A surrogate does not earn its place here: as Newton's starting guess it saves "
+                  "no iterations, and as a replacement for the kinematics it is less accurate and blind to assembly modes."]
+    return "\n".join(lines)

@@ -19,7 +19,7 @@ from .speed import ScaledModel, random_workspace_poses
 from .trajectory import paper_trajectory
 from .validation import check_count, check_geometry, check_int_sequence
 
-__all__ = ["interpolated_geometries", "angle_dependence", "geometry_sweep"]
+__all__ = ["interpolated_geometries", "angle_dependence", "geometry_sweep", "geometry_findings"]
 
 
 def interpolated_geometries(n_points: int = 7) -> list[TriceptGeometry]:
@@ -67,3 +67,50 @@ def geometry_sweep(n_points: int = 7, seeds=(0, 1, 2), n_box: int = 5000) -> pd.
                     row[f"{net} box max |error| [mm]"] = float(np.max(np.abs(pred - exact)))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _change(orders: float) -> str:
+    return f"{'grows' if orders > 0 else 'falls'} by {abs(orders):.1f} orders of magnitude"
+
+
+def geometry_findings(sweep: pd.DataFrame) -> str:
+    """Chapter 7's findings over :func:`geometry_sweep`, from its first (reconstructed) to its
+    last (machine-size) row, each sentence chosen by the numbers it states."""
+    from .book import as_printed, word_list
+    from .paper import MLP, RBF
+
+    first, last = sweep.iloc[0], sweep.iloc[-1]
+
+    def orders(col):
+        return float(np.log10(last[col] / first[col]))
+
+    grows = last["angle effect [mm]"] > first["angle effect [mm]"]
+    mlp_real, rbf_real = orders("MLP real"), orders("RBF real")
+    close = (sweep["MLP real"] <= 10 * MLP["mse_real"]).to_numpy()
+    near = sweep["a [mm]"][close]
+    # Only the smallest platforms: the rows within the factor are the first ones of the sweep.
+    smallest = 0 < close.sum() < len(close) and not close[close.sum():].any()
+    rbf_box = sweep["RBF box max |error| [mm]"]
+    rbf_hits = int((sweep["RBF real"] <= RBF["mse_real"]).sum())
+    text = [f"**Findings.** From the reconstructed to a machine-size platform the angle effect "
+            f"{'grows' if grows else 'falls'} from {first['angle effect [mm]']:.2g} to {last['angle effect [mm]']:.3g} mm, "
+            f"and the networks' real-data test MSE {_change(mlp_real)} for the MLP and "
+            f"{'grows' if rbf_real > 0 else 'falls'} by {abs(rbf_real):.1f} for the RBF network."]
+    if grows and mlp_real > 0 and rbf_real > 0:
+        text.append("The bigger the platform, the more the legs depend on the tilt, and the harder the target.")
+    text.append(f"The MLP's normalized MSE {_change(orders('MLP normalized'))}, and its worst error over the workspace "
+                f"goes from {first['MLP box max |error| [mm]']:.2g} mm to {last['MLP box max |error| [mm]']:.3g} mm.")
+    text.append(f"The RBF network on normalized data misses the workspace box by {rbf_box.min():.3g}–{rbf_box.max():.3g} mm "
+                "over these geometries" + (": it interpolates the trajectory's star-shaped strokes and nothing between "
+                                           "them." if rbf_box.min() > 1.0 else "."))
+    text.append(f"An MLP real-data MSE within a factor of ten of the paper's ({as_printed(MLP['mse_real'])} mm²) arises "
+                + (f"only for a ≤ {near.max():.2g} mm" if smallest
+                   else "only for a = " + word_list([f"{a:.2g}" for a in near]) + " mm" if 0 < len(near) < len(sweep)
+                   else "for every one of these platforms" if len(near) else "for none of these platforms")
+                + "; the RBF network's real-data MSE "
+                + (f"reaches the paper's {as_printed(RBF['mse_real'])} mm² on {rbf_hits} of them" if rbf_hits
+                   else f"does not reach the paper's {as_printed(RBF['mse_real'])} mm² on any of them")
+                + " with this trajectory.")
+    if smallest:
+        text.append("The paper's accuracy is a property of a robot whose legs barely depend on its orientation.")
+    return " ".join(text)
