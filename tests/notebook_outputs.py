@@ -188,17 +188,17 @@ def _compare(fa: dict, fb: dict, cls: CellClass) -> tuple[bool, float, str]:
         ta, tb = fa.get(key), fb.get(key)
         if ta is None or tb is None or len(ta) != len(tb):
             return False, math.inf, f"{key}: committed {str(ta)[:300]!r} vs executed {str(tb)[:300]!r}"
-        for x, y in zip(ta, tb):
+        for x, y in zip(ta, tb, strict=True):
             if not isinstance(x, str) or not isinstance(y, str):
                 if x != y:
                     return False, math.inf, f"{key}: committed {x!r} vs executed {y!r}"
                 continue
             (wa, na), (wb, nb) = split_numbers(x), split_numbers(y)
             if wa != wb:
-                at = next((k for k, (p, q) in enumerate(zip(wa, wb)) if p != q), min(len(wa), len(wb)))
+                at = next((k for k, (p, q) in enumerate(zip(wa, wb, strict=False)) if p != q), min(len(wa), len(wb)))
                 return False, math.inf, (f"{key}: the words differ: committed {wa[at:at + 2]!r} vs executed "
                                          f"{wb[at:at + 2]!r} in {y[:200]!r}")
-            for p, q in zip(na, nb):
+            for p, q in zip(na, nb, strict=True):
                 if p == q:
                     continue
                 r = needed_rtol(p, q)

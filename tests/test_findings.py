@@ -31,3 +31,19 @@ def test_mlp_seed_verdict_on_both_sides():
     comparison["test MSE (median)"] = [3.0, 2.0]
     text = findings.mlp_seed_verdict(scalings.iloc[:1], 1, 38, 3372, comparison)
     assert "over 1 seed;" in text and "no overfitting" not in text and "by up to 3 times" in text
+
+
+def test_dense_agreement_finding_on_both_sides_of_the_rounding_factor():
+    from tricept_nb.findings import ROUNDING_FACTOR, dense_agreement_finding
+
+    def dense(ratio):
+        return {"normalized": {"curve_rel_diff": ratio * 3e-10, "dense_spread": 3e-10},
+                "real": {"curve_rel_diff": 1e-10, "dense_spread": 2e-9}}
+
+    inside = dense_agreement_finding(dense(0.99 * ROUNDING_FACTOR))
+    assert "agrees with the dense one to rounding" in inside and "more than rounding" not in inside
+    # A curve 1.5x the dense spread (as on one machine) and one 0.3x (another) read the same.
+    assert dense_agreement_finding(dense(1.5)).split(". ")[-1] == dense_agreement_finding(dense(0.3)).split(". ")[-1]
+    outside = dense_agreement_finding(dense(1.01 * ROUNDING_FACTOR))
+    assert "more than rounding explains" in outside and "agrees" not in outside
+    assert "3.0e-10 (normalized) and 2.0e-09 (real)" in outside

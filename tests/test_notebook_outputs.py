@@ -104,7 +104,7 @@ def test_classes_file_is_checked(tmp_path):
 
 
 def test_the_declared_classes_name_cells_that_exist():
-    for (notebook, cell_id), cls in load_classes().items():
+    for notebook, cell_id in load_classes():
         path = ROOT / "notebooks" / f"{notebook}.ipynb"
         assert path.exists(), f"compare.toml names {notebook}, which is not a chapter"
         ids = {c.get("id") for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"}

@@ -66,7 +66,7 @@ def test_cos_sin_are_correctly_rounded():
     angles = np.unique(np.concatenate([poses[:, 0], poses[:, 1], [1e-300, 0.5, 1.0, 2.0, -0.7853981633974483]]))
     cos, sin = correctly_rounded_cos_sin(angles)
     with mpmath.workprec(400):
-        for x, c, s in zip(angles.tolist(), cos.tolist(), sin.tolist()):
+        for x, c, s in zip(angles.tolist(), cos.tolist(), sin.tolist(), strict=True):
             for got, exact in ((c, mpmath.cos(x)), (s, mpmath.sin(x))):
                 assert abs(mpmath.mpf(got) - exact) <= mpmath.mpf(_ulp(got)) / 2, (x, got)
 
@@ -76,7 +76,7 @@ def test_the_cube_is_correctly_rounded():
     x = np.concatenate([rng.random(2000), np.arange(1, 400) / 399, [0.0, 1.0, 5e-324]])
     got = correctly_rounded_cube(x)
     ctx = decimal.Context(prec=1200)
-    for v, y in zip(x.tolist(), got.tolist()):
+    for v, y in zip(x.tolist(), got.tolist(), strict=True):
         exact = ctx.power(decimal.Decimal(v), 3)
         assert abs(ctx.subtract(decimal.Decimal(y), exact)) <= ctx.divide(decimal.Decimal(_ulp(y)), 2), v
 
@@ -114,7 +114,7 @@ def test_leg_lengths_are_the_exact_ones_within_a_few_ulps():
     worst = 0.0
     for r in rows.itertuples():
         exact = _leg_lengths_exact(r.theta_rad, r.psi_rad, r.c_mm, g.a, g.b, g.d)
-        for got, ex in zip((r.q1_mm, r.q2_mm, r.q3_mm), exact):
+        for got, ex in zip((r.q1_mm, r.q2_mm, r.q3_mm), exact, strict=True):
             worst = max(worst, float(abs(mpmath.mpf(got) - ex)) / _ulp(got))
     # Measured: at most 1.02 ulp (each q is about a dozen rounded operations from its pose).
     assert worst <= 4, worst

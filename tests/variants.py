@@ -120,7 +120,8 @@ def summary(rows: list[dict]) -> str:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--variants", default=",".join(v for v in VARIANTS if v != "baseline"), help=f"comma-separated, of {', '.join(VARIANTS)}")
+    parser.add_argument("--variants", default=",".join(v for v in VARIANTS if v != "baseline"),
+                        help=f"comma-separated, of {', '.join(VARIANTS)}")
     parser.add_argument("--notebooks", default="", help="chapter numbers or stems, comma-separated (default: all)")
     parser.add_argument("--compare-only", action="store_true", help="compare the runs already in build/variants")
     parser.add_argument("--check", action="store_true", help="exit 1 when a cell fails its declared class")

@@ -14,7 +14,14 @@ import pandas as pd
 from .book import word_list
 from .verdicts import REPRODUCED
 
-__all__ = ["error_distribution_verdict", "mlp_seed_verdict"]
+__all__ = ["ROUNDING_FACTOR", "dense_agreement_finding", "error_distribution_verdict", "mlp_seed_verdict"]
+
+#: How far beyond the dense form's own rounding spread the structured LM form may lie and still
+#: count as agreeing "to rounding". Both numbers are decided by rounding (on two machines they
+#: were 6.1e-10 vs 8.2e-10 and 1.1e-10 vs 3e-10): the sentence compares their orders of
+#: magnitude, which a programming error (a wrong term moves the curve by 1e-3 or more) would change
+#: and rounding does not.
+ROUNDING_FACTOR = 10.0
 
 
 def error_distribution_verdict(fractions: pd.DataFrame, errors: dict, *, centred: float = 0.1) -> str:
@@ -79,3 +86,29 @@ def mlp_seed_verdict(scalings: pd.DataFrame, n_seeds: int, n_weights: int, n_tra
     return ("\n".join(lines) + "\n\n" + fit + " The spread over seeds comes from LM landing in different local minima; "
             "the paper reports one run. Chapter 7 shows how this agreement rests on the near-point platform, by "
             "training the same network on other geometries.")
+
+
+def dense_agreement_finding(dense: dict) -> str:
+    """Chapter 3's finding on the structured LM form against the dense JᵀJ, as Markdown.
+
+    Parameters
+    ----------
+    dense : dict of str to dict
+        Per kind of data (``"normalized"``, ``"real"``), :func:`tricept_nb.bench.lm_vs_dense`'s
+        ``curve_rel_diff`` (largest relative difference of the per-epoch MSE) and
+        ``dense_spread`` (the dense form's own spread over summation orders).
+    """
+    within = all(d["curve_rel_diff"] <= ROUNDING_FACTOR * d["dense_spread"] for d in dense.values())
+    diff = " and ".join(f"{d['curve_rel_diff']:.1e} ({k})" for k, d in dense.items())
+    spread = " and ".join(f"{d['dense_spread']:.1e} ({k})" for k, d in dense.items())
+    text = (f"The per-epoch MSE of the structured form differs from the dense form's by at most {diff}. "
+            "Rounding alone moves the dense form by as much: with its sums over the Jacobian's rows taken in "
+            "another order (the rows reversed, two halves added, numpy's `einsum`), from the same start, its "
+            f"curve moves by up to {spread}. ")
+    factor = f"{ROUNDING_FACTOR:g}"
+    if within:
+        return text + (f"The structured form agrees with the dense one to rounding: its difference is within "
+                       f"{factor} times the dense form's own spread (both numbers are themselves decided by "
+                       "rounding and change from machine to machine; their orders of magnitude do not).")
+    return text + (f"The structured form differs from the dense one by more than {factor} times the dense "
+                   "form's own spread: more than rounding explains.")
