@@ -84,3 +84,30 @@ def test_mechanism_explorer_has_three_sliders_over_the_workspace():
     ui = mechanism_explorer(TriceptGeometry.machine_size())
     sliders = {s.description: (s.min, s.max) for s in ui.children[:3]}
     assert sliders == {"θ [rad]": (-0.5027, 0.5027), "ψ [rad]": (-0.5027, 0.5027), "c [mm]": (426.0, 634.0)}
+
+
+def test_fig_rbf_rounding_draws_every_run_its_band_and_the_paper_line():
+    import matplotlib.patches as mpatches
+    import pandas as pd
+
+    from tricept_nb.figures import fig_rbf_rounding
+
+    rng = np.random.default_rng(0)
+    rows = [{"variant": v, "data": d, "seed": s, "draw": k, "neurons": n, "train MSE": float(10 ** rng.uniform(-6, -3))}
+            for v in ("toolbox", "stable selection") for d in ("normalized", "real") for s in (0, 1)
+            for k in range(5) for n in (14, 20)]
+    runs = pd.DataFrame(rows)
+    fig = fig_rbf_rounding(runs, {"normalized": 1e-9, "real": 8.8e-5})
+    for ax, (data, paper) in zip(fig.axes, (("normalized", 1e-9), ("real", 8.8e-5)), strict=True):
+        assert ax.get_yscale() == "log" and [t.get_text() for t in ax.get_xticklabels()] == ["toolbox", "stable\nselection"]
+        lines = {line.get_label(): line for line in ax.get_lines()}
+        assert_allclose(lines[f"paper: {paper:g}"].get_ydata(), [paper, paper])
+        points = {c.get_gid(): c for c in ax.collections}
+        bands = {p.get_gid(): p for p in ax.patches if isinstance(p, mpatches.Rectangle) and p.get_gid()}
+        for v in ("toolbox", "stable selection"):
+            for n in (14, 20):
+                want = runs[(runs.data == data) & (runs.variant == v) & (runs.neurons == n)]
+                want = want.sort_values(["seed", "draw"])["train MSE"].to_numpy()
+                assert_allclose(points[f"{data}|{v}|{n}"].get_offsets()[:, 1], want)
+                band = bands[f"band|{data}|{v}|{n}"]
+                assert_allclose([band.get_y(), band.get_y() + band.get_height()], np.quantile(want, [0.05, 0.95]))

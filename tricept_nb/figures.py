@@ -21,7 +21,7 @@ DPI = 150
 
 __all__ = ["mechanism_points", "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels",
            "fig2_mlp_diagram", "fig3_rbf_diagram", "fig4_input_distribution", "fig5_6_performance",
-           "fig_rbf_variants", "fig7_error_histograms", "fig_geometry_sweep", "fig_baselines", "save_figure"]
+           "fig_rbf_variants", "fig_rbf_rounding", "fig7_error_histograms", "fig_geometry_sweep", "fig_baselines", "save_figure"]
 
 
 def _check_model(model, kind: str, fitted: str, inputs, outputs) -> None:
@@ -304,6 +304,59 @@ def fig_rbf_variants(curves, paper: dict, neurons_marked=()) -> Figure:
         ax.set_ylabel("training MSE [mm²]" if data == "real" else "training MSE [normalized²]")
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize="small")
+    fig.tight_layout()
+    return fig
+
+
+def fig_rbf_rounding(runs, paper: dict, quantiles=(0.05, 0.95)) -> Figure:
+    """The training MSE of each newrb variant over seeds × rounding draws, one point per run
+    (log scale), at each neuron count of ``runs``, normalized and real data one above the other;
+    a bar marks each group's median and a box the band between ``quantiles``; the paper's
+    printed value is a dashed line.
+
+    ``runs`` as :func:`tricept_nb.rounding.rounding_study` returns them (``["runs"]``);
+    ``paper`` maps the data kind to the printed MSE. Points are spread sideways by their draw
+    number, so the figure is the same on every run.
+    """
+    check_dataframe(runs, "runs", ("variant", "data", "seed", "draw", "neurons", "train MSE"), max_rows=10_000_000)
+    if not isinstance(paper, dict) or not all(k in paper for k in ("normalized", "real")):
+        raise TypeError(f"paper={paper!r:.60} must map 'normalized' and 'real' to a printed MSE")
+    lo, hi = quantiles
+    fig, axes = plt.subplots(2, 1, figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 1.15), dpi=DPI)
+    colors = {"14": "tab:blue", "20": "tab:orange"}
+    variants = list(dict.fromkeys(runs["variant"]))
+    counts = sorted(runs["neurons"].unique())
+    palette = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    width = 0.8 / len(counts)
+    n_draws = int(runs["draw"].max()) + 1
+    for ax, data in zip(axes, ("normalized", "real"), strict=True):
+        sub = runs[runs.data == data]
+        for j, n in enumerate(counts):
+            color = colors.get(str(n), palette[j % len(palette)])
+            for i, variant in enumerate(variants):
+                grp = sub[(sub.variant == variant) & (sub.neurons == n)].sort_values(["seed", "draw"])
+                if grp.empty:
+                    continue
+                v = grp["train MSE"].to_numpy()
+                x0 = i + (j - (len(counts) - 1) / 2) * width
+                offset = (grp["draw"].to_numpy() / max(n_draws - 1, 1) - 0.5) * width * 0.7
+                ax.scatter(x0 + offset, v, s=6, color=color, alpha=0.6, lw=0,
+                           label=f"{n} neurons" if i == 0 else None, gid=f"{data}|{variant}|{n}")
+                q_lo, med, q_hi = np.quantile(v, [lo, 0.5, hi])
+                ax.add_patch(plt.Rectangle((x0 - width * 0.42, q_lo), width * 0.84, q_hi - q_lo, fill=False,
+                                           ec=color, lw=1.0, gid=f"band|{data}|{variant}|{n}"))
+                ax.plot([x0 - width * 0.42, x0 + width * 0.42], [med, med], color="k", lw=1.2)
+        ax.axhline(paper[data], color="tab:red", ls="--", lw=1.0, label=f"paper: {paper[data]:g}")
+        ax.set_yscale("log")
+        ax.set_xticks(range(len(variants)))
+        ax.set_xticklabels([v.replace(", ", ",\n").replace(" selection", "\nselection")
+                            .replace(" inputs", "\ninputs").replace(" solver", "\nsolver") for v in variants],
+                           fontsize="small")
+        ax.set_ylabel("training MSE [mm²]" if data == "real" else "training MSE [normalized²]")
+        ax.set_title(f"{data} data: {sub.groupby(['seed', 'draw']).ngroups} runs per box "
+                     f"(box {lo:.0%}–{hi:.0%}, bar median)", fontsize="medium")
+        ax.grid(True, which="both", axis="y", alpha=0.3)
+        ax.legend(fontsize="x-small", loc="best")
     fig.tight_layout()
     return fig
 
