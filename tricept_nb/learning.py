@@ -39,7 +39,7 @@ from .validation import (
 
 __all__ = ["THRESHOLDS_MM", "evaluation_poses", "box_training_set", "mlp_point", "rbf_curve",
            "learning_curves", "smallest_reaching", "reference_rows", "learning_verdict",
-           "learning_speed_verdict"]
+           "learning_speed_verdict", "RBF_MARGIN"]
 
 #: Machine-tool accuracies [mm] the chapter asks for: 10 µm and 1 µm.
 THRESHOLDS_MM = (0.01, 0.001)
@@ -292,29 +292,62 @@ def _micrometres(threshold: float) -> str:
     return f"{threshold * 1000:g} µm"
 
 
-def _first_rise(sub: pd.DataFrame, along: str, within: str):
-    """The first step along ``along`` (within each value of ``within``) where the error grows,
-    as ``(within value, from, to, error from, error to)``; None where the error never grows."""
+def _first_rise(sub: pd.DataFrame, along: str, within: str, factor: float = 1.0):
+    """The first step along ``along`` (within each value of ``within``) where the error grows
+    more than ``factor`` times, as ``(within value, from, to, error from, error to)``; None where
+    it never does."""
     for key, group in sub.groupby(within, sort=True):
         group = group.sort_values(along, kind="stable")
         errors, steps = group["max |error| [mm]"].to_numpy(), group[along].to_numpy()
         for k in range(1, len(errors)):
-            if errors[k] > errors[k - 1]:
+            if errors[k] > factor * errors[k - 1]:
                 return key, steps[k - 1], steps[k], errors[k - 1], errors[k]
     return None
 
 
-def _reach_sentence(geometry: str, best: pd.DataFrame, threshold: float) -> str:
+#: newrb's results on the same data move by up to this factor with the machine's rounding (another
+#: BLAS kernel, another order of the rows: chapter 4; the largest errors of this chapter's RBF
+#: networks moved by a factor 2.1 between an AVX-512 and an AVX2 machine). An RBF result is said to
+#: be on one side of a threshold, or to rise or fall, only beyond this factor; within it, the
+#: sentence says that rounding decides.
+RBF_MARGIN = 3.0
+
+
+def _rbf_side(error: float, threshold: float) -> str:
+    # "yes", "no" or "line": where an RBF error lies from a threshold, beyond rounding's reach.
+    if error <= threshold / RBF_MARGIN:
+        return "yes"
+    return "no" if error > threshold * RBF_MARGIN else "line"
+
+
+def _reach_sentence(geometry: str, best: pd.DataFrame, threshold: float, table: pd.DataFrame) -> str:
     at = best[best["threshold [mm]"] == threshold]
     where = _GEOMETRY_LONG.get(geometry, f"`{geometry}`")
-    if not at["reached"].any():
-        return f"On {where} nothing in the sweep reaches {_micrometres(threshold)}."
     clauses = []
-    for r in sorted(at.to_dict("records"), key=lambda r: not r["reached"]):
+    for r in at.to_dict("records"):
         name, unit = _NETWORK.get(r["network"], (r["network"], "units"))
-        clauses.append(f"{name} reaches {_micrometres(threshold)} with {int(r['size'])} {unit} from "
-                       f"{int(r['samples'])} poses" if r["reached"] else f"{name} does not")
-    return f"On {where} " + word_list(clauses) + "."
+        if r["network"] != "RBF":
+            clauses.append((0, f"{name} reaches {_micrometres(threshold)} with {int(r['size'])} {unit} from "
+                               f"{int(r['samples'])} poses") if r["reached"] else (2, f"{name} does not"))
+            continue
+        sub = table[table["network"] == "RBF"]
+        e_best = sub.loc[sub["max |error| [mm]"].idxmin()]
+        side = _rbf_side(float(e_best["max |error| [mm]"]), threshold)
+        if side == "yes":
+            hit = sub[sub["max |error| [mm]"] <= threshold / RBF_MARGIN].sort_values(["size", "samples"], kind="stable")
+            h = hit.iloc[0]
+            clauses.append((0, f"{name} reaches {_micrometres(threshold)}, with a margin beyond rounding's reach, "
+                               f"with {int(h['size'])} {unit} from {int(h['samples'])} poses"))
+        elif side == "no":
+            clauses.append((2, f"{name} does not"))
+        else:
+            clauses.append((1, f"{name} comes to the {_micrometres(threshold)} line (its best, "
+                               f"{e_best['max |error| [mm]']:.3g} mm with {int(e_best['size'])} {unit} from "
+                               f"{int(e_best['samples'])} poses, is within a factor {RBF_MARGIN:g} of it, where the "
+                               "machine's rounding decides which side newrb lands on: {ref}`chapter 4 <rbf-verdict>`)"))
+    if all(rank == 2 for rank, _ in clauses):
+        return f"On {where} nothing in the sweep reaches {_micrometres(threshold)}."
+    return f"On {where} " + word_list([c for _, c in sorted(clauses, key=lambda c: c[0])]) + "."
 
 
 def _mlp_sentence(sub: pd.DataFrame, epochs: int) -> str:
@@ -327,24 +360,37 @@ def _mlp_sentence(sub: pd.DataFrame, epochs: int) -> str:
 
 
 def _rbf_sentence(sub: pd.DataFrame) -> str:
+    # Only what rounding cannot turn round: a fall, a rise or a gain from samples beyond RBF_MARGIN.
     best = sub.loc[sub["max |error| [mm]"].idxmin()]
-    text = f"to {best['max |error| [mm]']:.3g} mm at {int(best['size'])} ({int(best['samples'])} poses)"
-    rise = _first_rise(sub, "size", "samples")
-    if rise is None:
-        text = f"The RBF network improves steadily with its neurons, {text}"
+    first = sub.sort_values(["size", "samples"], kind="stable").iloc[0]
+    e_best, e_first = float(best["max |error| [mm]"]), float(first["max |error| [mm]"])
+    to = f"{e_best:.3g} mm at {int(best['size'])} ({int(best['samples'])} poses)"
+    if e_best < e_first / RBF_MARGIN:
+        text = f"The RBF network's largest error falls with its neurons, from {e_first:.3g} mm at {int(first['size'])} to {to}"
     else:
+        text = (f"The RBF network's largest error does not fall beyond rounding with its neurons ({e_first:.3g} mm at "
+                f"{int(first['size'])}, at best {to})")
+    rise = _first_rise(sub, "size", "samples", factor=RBF_MARGIN)
+    if rise is not None:
         n, lo, hi, e_lo, e_hi = rise
-        text = (f"The RBF network improves with its neurons, {text}, but not steadily: from {int(lo)} to "
-                f"{int(hi)} neurons ({int(n)} poses) its error rises from {e_lo:.3g} to {e_hi:.3g} mm")
+        text += (f", but not steadily: from {int(lo)} to {int(hi)} neurons ({int(n)} poses) its error rises from "
+                 f"{e_lo:.3g} to {e_hi:.3g} mm")
     groups = list(sub.groupby("samples", sort=True))
     if len(groups) > 1:
         common = max(set.intersection(*(set(g["size"]) for _, g in groups)))
         errors = [float(g.loc[g["size"] == common, "max |error| [mm]"].iloc[0]) for _, g in groups]
-        steady = all(b < a for a, b in zip(errors, errors[1:], strict=False))
-        text += (", and with its samples" if steady else "; more samples do not help steadily") + (
-            f" (with {int(common)} neurons: "
-            + word_list([f"{e:.3g} mm from {int(n)} poses" for e, (n, _) in zip(errors, groups, strict=True)]) + ")")
-    return text + "."
+        steps = list(zip(errors, errors[1:], strict=False))
+        if all(b < a / RBF_MARGIN for a, b in steps):
+            words = ", and more samples lower it"
+        elif any(b > a * RBF_MARGIN for a, b in steps):
+            words = "; more samples do not help steadily"
+        else:
+            words = f"; more samples change it by less than a factor {RBF_MARGIN:g}"
+        text += words + (f" (with {int(common)} neurons: "
+                         + word_list([f"{e:.3g} mm from {int(n)} poses" for e, (n, _) in zip(errors, groups, strict=True)])
+                         + ")")
+    return (text + f". (newrb's errors move by up to a factor of about {RBF_MARGIN:g} with the machine's rounding, "
+            "so smaller steps are not read as a trend.)")
 
 
 def _checked(curves: dict, references: dict, thresholds):
@@ -383,7 +429,7 @@ def learning_verdict(curves: dict, references: dict, epochs: int, thresholds=THR
     paragraphs, fine_hits = [], []
     for g, table in curves.items():
         best, base = bests[g], references[g].iloc[1]
-        words = [_reach_sentence(g, best, coarse)]
+        words = [_reach_sentence(g, best, coarse, table)]
         if (table["network"] == "MLP").any():
             words.append(_mlp_sentence(table[table["network"] == "MLP"], epochs))
         if (table["network"] == "RBF").any():
@@ -394,6 +440,8 @@ def learning_verdict(curves: dict, references: dict, epochs: int, thresholds=THR
                                                               else "more than") + f" {_micrometres(coarse)}.")
         paragraphs.append(" ".join(words))
         for r in best[(best["threshold [mm]"] == fine) & best["reached"]].to_dict("records"):
+            if r["network"] == "RBF" and _rbf_side(float(r["max |error| [mm]"]), fine) != "yes":
+                continue
             net, unit = _NETWORK.get(r["network"], (r["network"], "units"))
             fine_hits.append(f"{net} with {int(r['size'])} {unit} on {_short(g)}")
         if base["max |error| [mm]"] <= fine:
