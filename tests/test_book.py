@@ -48,3 +48,13 @@ def test_word_list_reads_as_prose():
     assert book.word_list(["a", "b", "c"], "or") == "a, b or c"
     with pytest.raises(ValueError, match="at least one"):
         book.word_list([])
+
+
+def test_rounding_level_prints_residuals_of_a_few_ulps_as_a_bound():
+    from tricept_nb.book import rounding_level
+
+    fmt = rounding_level(".3g")
+    assert fmt(2.27e-13) == fmt(1.14e-13) == "< 1e-09"
+    assert fmt(0.2639) == "0.264" and fmt(-3e-9) == "-3e-09"
+    with pytest.raises(ValueError, match="floor"):
+        rounding_level(".3g", floor=0)

@@ -19,7 +19,7 @@ import pandas as pd
 
 from .validation import ParameterTypeError, check_bool, check_int, check_numbers, check_real
 
-__all__ = ["as_printed", "column_format", "fixed", "markdown_table", "statistics_beside_printed", "download_links",
+__all__ = ["as_printed", "column_format", "fixed", "rounding_level", "markdown_table", "statistics_beside_printed", "download_links",
            "show_figure", "word_list", "MISSING", "SYMBOLS"]
 
 #: How the chapters name the paper's inputs and targets.
@@ -74,6 +74,16 @@ def fixed(decimals: int, *, sign: bool = False) -> Callable[[float], str]:
     sign = check_bool(sign, "sign")
     spec = f"{'+' if sign else ''}.{decimals}f"
     return lambda v: format(round(float(v), decimals) + 0.0, spec)
+
+
+def rounding_level(spec: str, floor: float = 1e-9) -> Callable[[float], str]:
+    """A format that prints magnitudes below ``floor`` as ``< 1e-09``: a residual of a few ulps
+    (a closed form against the general kinematics, 1e-13 mm) is rounding, and which few ulps it is
+    depends on the machine's libm and vector units; its order of magnitude does not."""
+    if not isinstance(spec, str):
+        raise ParameterTypeError(f"spec={spec!r} must be a format spec such as '.3g'")
+    floor = check_real(floor, "floor", minimum=0.0, exclusive_minimum=True)
+    return lambda v: f"< {floor:g}" if abs(float(v)) < floor else format(float(v), spec)
 
 
 def _cell(value, fmt) -> str:
