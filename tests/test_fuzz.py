@@ -2,8 +2,9 @@
 
 Every name that ``tricept_nb`` and each module's ``__all__`` export is either a case of
 :data:`CASES` (a callable, with valid arguments and, per parameter, the kinds of bad values it
-must refuse) or listed in :data:`NO_INPUT` (constants, and callables without arguments to get
-wrong). Each bad value is classified as
+must refuse), or listed in :data:`NO_INPUT` (constants, and callables without arguments to get
+wrong), or in :data:`FROM_RESULTS` (the sentence generators of the chapters, whose arguments are
+the package's own result tables; their tests feed them results on both sides of every threshold). Each bad value is classified as
 
 - ``clear``: ValueError or TypeError whose message names the parameter (the only pass);
 - ``internal``: ValueError or TypeError that does not name it (from numpy, pandas, scipy);
@@ -214,6 +215,15 @@ def build_cases() -> list[Case]:
             {"poses": P, "geometry": G, "passive_leg": "fixed"},
             {"poses": "poses", "geometry": "geometry", "passive_leg": "choice"}))
     cases += [
+        _case("kinematics.correctly_rounded_cos_sin", lambda x: _m("kinematics").correctly_rounded_cos_sin(x),
+              {"x": [0.1, -0.2]}, {}, exact={"x": [["1", "2"], [True, False], [1j, 0.5], [NAN, 1.0], [INF], None, "x"]}),
+        _case("trajectory.correctly_rounded_cube", lambda x: _m("trajectory").correctly_rounded_cube(x),
+              {"x": [0.1, -0.2]}, {}, exact={"x": [["1", "2"], [True, False], [1j, 0.5], [NAN, 1.0], [INF], None, "x",
+                                                  [1e200]]}),
+        _case("data.digest_sentence", lambda digest: _m("data").digest_sentence(digest), {"digest": "0" * 64}, {},
+              exact={"digest": [None, 3, "abc", b"0" * 64]}),
+        _case("book.rounding_level", lambda spec, floor: _m("book").rounding_level(spec, floor)(1e-3),
+              {"spec": ".3g", "floor": 1e-9}, {"floor": "positive"}, exact={"spec": [None, 3, b".3g"]}),
         _case("kinematics.forward_kinematics",
               lambda q, geometry, passive_leg, initial, tol, max_iter: _m("kinematics").forward_kinematics(
                   q, geometry, passive_leg=passive_leg, initial=initial, tol=tol, max_iter=max_iter),
@@ -678,13 +688,13 @@ NO_INPUT = {
     "geometry": {"PASSIVE_LEG_MODELS", "PRESETS"},
     "kinematics": {"ANGLE_LIMIT", "ForwardKinematicsResult"},
     "trajectory": {"HOME", "WAYPOINTS", "DURATIONS", "Trajectory"},
-    "data": {"INPUT_COLUMNS", "TARGET_COLUMNS"},
+    "data": {"INPUT_COLUMNS", "TARGET_COLUMNS", "PAPER_FIT_SHA256"},
     "reconstruction": {"EXTREME_NAMES", "START_GRID", "printed_extremes"},
     "symbolic": {"theta", "psi", "a", "b", "c", "d", "rotation", "platform_matrix", "base_matrix",
                  "printed_joint_matrix", "printed_joint_product", "derived_joint_matrix",
                  "derived_joint_matrix_rotating", "printed_leg_lengths_squared", "leg_length_from_loop_closure",
                  "Erratum", "errata", "errata_table", "errata_markdown"},
-    "cache": {"code_fingerprint", "library_versions", "CacheWarning", "LIBRARIES"},
+    "cache": {"code_fingerprint", "library_versions", "numeric_environment", "CacheWarning", "LIBRARIES"},
     "provenance": {"current_context", "read_manifest", "commit", "finish", "discard"},
     "experiments": {"Split", "RunResult", "SECTION_4_4_CLAIMS", "RBF_VARIANTS"},
     "report": {"chapter_results", "figure_manifest_markdown", "BADGES"},
@@ -703,6 +713,24 @@ NO_INPUT = {
     "animation": {"MAX_FRAMES"},
     "notebook": {"ParameterError", "DEFAULT_TIMEOUT_S"},
 }
+
+#: Functions that turn the package's own result tables into the chapters' sentences. No user
+#: calls them with data of their own; each module's tests feed them results on both sides of every
+#: threshold the sentence turns on.
+FROM_RESULTS = {
+    "forward": {"fk_findings"},
+    "sensitivity": {"geometry_findings"},
+    "baselines": {"box_verdict", "trajectory_findings"},
+    "speed": {"speed_verdict"},
+    "conditioning": {"conditioning_finding", "conditioning_verdict"},
+    "animation": {"passive_leg_finding"},
+    "book": {"word_list"},
+}
+NO_INPUT.update({
+    "forward": {"MACHINING_ACCURACY_MM"},
+    "baselines": {"PAPER_NETWORKS"},
+    "conditioning": NO_INPUT["conditioning"] | {"ILL_CONDITIONED", "WELL_CONDITIONED"},
+})
 
 MODULES = ("geometry", "kinematics", "trajectory", "data", "reconstruction", "forward", "sensitivity",
            "baselines", "speed", "bench", "symbolic", "widgets", "notebook", "cache", "provenance",
@@ -811,7 +839,7 @@ def test_every_exported_name_is_covered(module):
     covered = {c.name.split(".", 1)[1].split(".")[0] for c in _cases() if c.name.startswith(f"{module}.")}
     if module == "tricept_nb":
         covered = {c.name.split(".")[1] for c in _cases()}
-    missing = set(mod.__all__) - covered - NO_INPUT.get(module, set())
+    missing = set(mod.__all__) - covered - NO_INPUT.get(module, set()) - FROM_RESULTS.get(module, set())
     assert not missing, f"{module}: exported names without a fuzz case: {sorted(missing)}"
 
 

@@ -159,7 +159,7 @@ def correctly_rounded_cos_sin(x) -> tuple[np.ndarray, np.ndarray]:
     """
     import mpmath
 
-    x = np.asarray(x, dtype=float)
+    x = check_numbers(x, "x")
     values, inverse = np.unique(x, return_inverse=True)
     cos = np.empty(values.shape)
     sin = np.empty(values.shape)

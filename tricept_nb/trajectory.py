@@ -90,6 +90,10 @@ def minimum_jerk(tau):
     return correctly_rounded_cube(tau) * (10 - 15 * tau + 6 * (tau * tau))
 
 
+#: The largest |x| whose cube is a finite float64.
+_CUBE_MAX = 5.6e102
+
+
 def correctly_rounded_cube(x) -> np.ndarray:
     """``x³``, each element the float64 nearest the exact cube, on every machine.
 
@@ -103,10 +107,18 @@ def correctly_rounded_cube(x) -> np.ndarray:
     Returns
     -------
     ndarray of float64, the shape of ``x``
+
+    Raises
+    ------
+    ValueError
+        For a value that is not a finite real number, or whose cube overflows.
     """
     from fractions import Fraction
 
-    x = np.asarray(x, dtype=float)
+    x = check_numbers(x, "x")
+    too_large = np.abs(x) > _CUBE_MAX
+    if too_large.any():
+        raise ValueError(f"x = {x[too_large].flat[0]!r}: its cube overflows float64 (|x| must be at most {_CUBE_MAX:.4g})")
     values, inverse = np.unique(x, return_inverse=True)
     cubes = np.array([float(Fraction(v) ** 3) for v in values.tolist()], dtype=float)
     return cubes[inverse].reshape(x.shape)
