@@ -19,8 +19,8 @@ import pandas as pd
 
 from .validation import ParameterTypeError, check_bool, check_int, check_numbers, check_real
 
-__all__ = ["as_printed", "column_format", "fixed", "rounding_level", "markdown_table", "statistics_beside_printed", "download_links",
-           "show_figure", "word_list", "MISSING", "SYMBOLS"]
+__all__ = ["as_printed", "column_format", "fixed", "rounding_level", "markdown_table", "statistics_beside_printed",
+           "download_links", "show_figure", "word_list", "MISSING", "SYMBOLS"]
 
 #: How the chapters name the paper's inputs and targets.
 SYMBOLS = {"theta": "θ", "psi": "ψ", "c": "c", "q1": "q1", "q2": "q2", "q3": "q3"}
