@@ -88,3 +88,40 @@ def test_beyond_the_paper_rows_name_their_chapters():
     cond = rows["Section 4: the workspace's conditioning (chapter 11)"]
     assert "κ 5 – 9.8" in cond["companion"] and report.section_of(cond["item"]) == "11_conditioning.ipynb"
     assert report.section_of("Section 5: speed, compiled (chapter 13)") == "13_compiled_speed.ipynb"
+
+
+def _study(factor_toolbox: float, flat: int):
+    # 2 seeds × 10 row orders; the toolbox's MSE at the paper's counts is factor × the paper's
+    # value times a spread, the other variants 10× above; ``flat`` runs keep their MSE from 14 to 20.
+    import numpy as np
+
+    from tricept_nb import rounding
+    from tricept_nb.experiments import RBF_VARIANTS
+
+    rows = []
+    for data in ("normalized", "real"):
+        paper = rounding._PAPER_MSE[data]
+        for variant in RBF_VARIANTS:
+            base = paper * (factor_toolbox if variant == "toolbox" else 10.0) * np.linspace(0.5, 2.0, 20)
+            for k, v in enumerate(base):
+                for n, mse in ((14, v), (20, v if k < flat else v / 2)):
+                    rows.append({"data": data, "seed": k // 10, "draw": k % 10, "variant": variant, "neurons": n,
+                                 "train MSE": mse, "test MSE": mse, "repeat picks": k % 4 if variant == "toolbox" else 0})
+    return {"runs": pd.DataFrame(rows), "picks": pd.DataFrame(), "seeds": [0, 1], "n_draws": 9}
+
+
+def test_rbf_rows_state_the_distribution_and_its_verdict():
+    rows = {r["item"]: r for r in report._rbf_rows(_study(5.0, 20))}
+    real = rows["RBF MSE, real data, 14 neurons"]
+    assert real["verdict"] == report.DIFFERS and "20 runs (2 seeds × 10 row orders)" in real["companion"]
+    assert "lies below that band, below 20 of the 20 runs" in real["companion"]
+    assert "outside the band of every one of the 5 newrb variants" in real["companion"]
+    assert rows["RBF MSE, normalized data, 20 neurons"]["verdict"] == report.DIFFERS
+    plateau = rows["RBF plateau, Section 4.3"]
+    assert plateau["verdict"] == report.REPRODUCED and "flat (less than 10% lower) in 20 of them" in plateau["companion"]
+    rows = {r["item"]: r for r in report._rbf_rows(_study(1.0, 18))}
+    real = rows["RBF MSE, real data, 14 neurons"]
+    assert real["verdict"] == report.REPRODUCED and "lies inside that band" in real["companion"]
+    plateau = rows["RBF plateau, Section 4.3"]
+    assert plateau["verdict"] == report.DIFFERS and "in 18 of them, under 95 %" in plateau["companion"]
+    assert report._toolbox_repeats({"rounding": _study(1.0, 0)}) == (0, 3)

@@ -13,7 +13,6 @@ import difflib
 import sys
 from pathlib import Path
 
-from . import experiments as ex
 from .geometry import TriceptGeometry
 from .paper import RBF
 from .verdicts import VERDICTS
@@ -41,14 +40,18 @@ def headline_markdown(results: dict | None = None) -> str:
         f"- **Equations.** {len(errata)} errata: " + "; ".join(f"{e.equation}, {e.term}" for e in errata)
         + " (chapter 1, each printed form beside the derived one).",
     ]
-    parts = [f"{r['network']} {r['data']} {'test' if r['network'] == 'MLP' else 'training'} MSE"
-             + (f" at {r['neurons']} neurons" if r["neurons"] else "")
-             + f" {r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']})"
-             for r in report._network_ranges(res)]
+    ranges = report._network_ranges(res)
+    parts = [f"MLP {r['data']} test MSE {r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']})"
+             for r in ranges if r["network"] == "MLP"]
+    # newrb's MSE is decided by rounding: its 5–95 % band over seeds × row orders.
+    parts += [f"RBF {r['data']} training MSE at {r['neurons']} neurons, 5–95 % of {r['runs']} runs "
+              f"{r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']}; below {r['above']} of the runs)"
+              for r in ranges if r["network"] == "RBF"]
     fewest, most = report._toolbox_repeats(res)
     n_seeds = len({r.seed for r in res["mlp"]})
-    lines.append(f"- **Networks** (over {n_seeds} seeds, both trainlm scalings and {len(ex.RBF_VARIANTS)} newrb "
-                 "variants): " + "; ".join(parts) + ". As the toolbox runs it, newrb spends "
+    draws = next(r["draws"] for r in ranges if r["network"] == "RBF")
+    lines.append(f"- **Networks** (MLP over {n_seeds} seeds and both trainlm scalings; newrb as the toolbox runs "
+                 f"it over {draws}): " + "; ".join(parts) + ". As the toolbox runs it, newrb spends "
                  f"{fewest}–{most} of its {RBF['max_neurons']} neurons on repeated "
                  "inputs of the dwelling trajectory (chapter 4).")
     claims = table[table["item"].str.startswith("Section 4.4")]

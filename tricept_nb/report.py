@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from . import experiments as ex
-from . import symbolic, trajectory
+from . import rounding, symbolic, trajectory
 from .bench import best_time
 from .book import as_printed
 from .cache import cached
@@ -44,7 +44,9 @@ def chapter_results() -> dict:
         "mlp": cached(ex.run_seeds, df, "MLP", SEEDS, epochs=222, hidden=5),
         "mlp_sum": cached(ex.run_seeds, df, "MLP", SEEDS, epochs=222, hidden=5, jacobian_scaling="sum"),
         "rbf": cached(ex.run_seeds, df, "RBF", SEEDS, neurons=20, spread=spreads),
-        "rbf_variants": cached(ex.rbf_variant_runs, df, SEEDS, neurons=20, spread=spreads),
+        # Chapter 4's call, argument for argument (the cache key): newrb over seeds × row orders.
+        "rounding": cached(rounding.rounding_study, df, SEEDS, rounding.N_DRAWS, neurons=20, spread=spreads,
+                           n_jobs=rounding.N_JOBS),
         "fits": cached(fit_geometry, equations="derived", passive_leg="fixed"),
         "printed_fits": cached(fit_geometry, equations="printed", passive_leg="fixed"),
         "speed": cached(speed_report, "paper_fit", n_batch=1000000, seed=0),
@@ -148,48 +150,90 @@ def _kink(curve: np.ndarray, start: int) -> int:
 
 
 def _network_ranges(res: dict) -> list[dict]:
-    # The networks' MSE as ranges: the MLP's test MSE over seeds and both trainlm scalings, the
-    # RBF's training MSE over seeds and newrb variants at the paper's neuron counts; each with
-    # the paper's value, the side of the range it lies on, and the variants that reach it.
+    # The networks' MSE: the MLP's test MSE as a range over seeds and both trainlm scalings;
+    # the RBF's training MSE at the paper's neuron counts as a distribution over seeds × row
+    # orders (rounding decides it), as the toolbox runs it: lo and hi are its 5 % and 95 %
+    # quantiles, side is where the paper's value lies against them (rounding.paper_side), and
+    # "reached by" the variants whose band holds the paper's value.
     out = []
     for data, key in (("normalized", "mse_normalized"), ("real", "mse_real")):
         tests = [r.test_mse for runs in (res["mlp"], res["mlp_sum"]) for r in runs if r.data == data]
-        out.append({"network": "MLP", "data": data, "neurons": None, "paper": MLP[key],
-                    "lo": float(np.min(tests)), "hi": float(np.max(tests)), "reached by": [], "variants": 2})
-    ranges = ex.rbf_range_table(ex.rbf_curves(res["rbf_variants"]))
-    verdicts = ex.rbf_range_verdicts(ranges)
+        lo, hi, paper = float(np.min(tests)), float(np.max(tests)), MLP[key]
+        out.append({"network": "MLP", "data": data, "neurons": None, "paper": paper, "lo": lo, "hi": hi,
+                    "side": "inside" if lo <= paper <= hi else ("below" if paper < lo else "above"),
+                    "reached by": [], "variants": 2})
+    out += _rbf_distribution(res["rounding"])
+    return out
+
+
+def _rbf_distribution(study: dict) -> list[dict]:
+    # The RBF rows of _network_ranges, from a rounding study.
+    table = rounding.distribution_table(study["runs"])
+    lo_key, hi_key = (f"{q:.0%}" for q in rounding.QUANTILES)
+    out = []
     for data, n in (("normalized", RBF["max_neurons"]), ("real", RBF["neurons_at_mse_real"])):
-        v = verdicts[(verdicts.data == data) & (verdicts.neurons == n)].iloc[0]
-        out.append({"network": "RBF", "data": data, "neurons": n, "paper": float(v["paper MSE"]),
-                    "lo": float(v["min"]), "hi": float(v["max"]),
-                    "reached by": [] if v["reached by"] == "none" else v["reached by"].split(", "),
-                    "variants": int(((ranges.data == data) & (ranges.neurons == n)).sum()), "side": v["paper lies"]})
-    for r in out[:2]:  # the MLP rows; the RBF rows carry the side rbf_range_verdicts gives
-        r["side"] = "inside" if r["lo"] <= r["paper"] <= r["hi"] else ("below" if r["paper"] < r["lo"] else "above")
+        grp = table[(table.data == data) & (table.neurons == n)]
+        tb = grp[grp.variant == "toolbox"].iloc[0]
+        reached = grp.loc[grp["paper lies"].isin(("inside", "at the edge")), "variant"].tolist()
+        out.append({"network": "RBF", "data": data, "neurons": n, "paper": float(tb["paper MSE"]),
+                    "lo": float(tb[lo_key]), "hi": float(tb[hi_key]), "median": float(tb["median"]),
+                    "side": tb["paper lies"], "runs": int(tb["runs"]), "above": int(tb["runs above paper"]),
+                    "below": int(tb["runs below paper"]), "reached by": reached, "variants": len(grp),
+                    "draws": rounding.draws_phrase(study)})
     return out
 
 
 def _toolbox_repeats(res: dict) -> tuple[int, int]:
-    # Fewest and most repeat picks of newrb as the toolbox runs it, over seeds and data.
-    curves = ex.rbf_curves(res["rbf_variants"])
-    repeats = curves[curves.variant == "toolbox"].groupby(["data", "seed"])["repeat picks"].max()
-    return int(repeats.min()), int(repeats.max())
+    # Fewest and most repeat picks of newrb as the toolbox runs it, in 20 neurons, over seeds ×
+    # row orders and both kinds of data.
+    runs = res["rounding"]["runs"]
+    picks = runs.loc[(runs.variant == "toolbox") & (runs.neurons == RBF["max_neurons"]), "repeat picks"]
+    return int(picks.min()), int(picks.max())
+
+
+def _rbf_rows(study: dict) -> list[dict]:
+    # The report's RBF MSE rows and the plateau row, each stating its frequency over seeds ×
+    # row orders; verdicts by rounding.side_verdict and rounding.plateau_holds.
+    rows = []
+    for r in _rbf_distribution(study):
+        others = [v for v in r["reached by"] if v != "toolbox"]
+        reached = (f"; of the other newrb variants, the band of {', '.join(others)} holds it" if others
+                   else f"; it lies outside the band of every one of the {r['variants']} newrb variants"
+                   if r["side"] in ("below", "above") else "")
+        rows.append({"item": f"RBF MSE, {r['data']} data, {r['neurons']} neurons", "paper": _g(r["paper"]),
+                     "companion": f"training MSE as the toolbox runs it, {r['runs']} runs ({r['draws']}): median "
+                                  f"{r['median']:.2g}, 5–95 % {r['lo']:.2g} – {r['hi']:.2g}; the paper's value lies "
+                                  f"{r['side']} that band, below {r['above']} of the {r['runs']} runs" + reached
+                                  + " (chapter 4, What rounding decides)",
+                     # The toolbox is what the paper ran; the other variants qualify the verdict.
+                     "verdict": rounding.side_verdict(r["side"])})
+    plateau = rounding.plateau_distribution(study["runs"])
+    real = plateau[plateau.data == "real"].set_index("variant")
+    tb, st = real.loc["toolbox"], real.loc["stable selection"]
+    n_after, n_until = RBF["neurons_at_mse_real"], RBF["max_neurons"]
+    holds = rounding.plateau_holds(tb)
+    rows.append({"item": "RBF plateau, Section 4.3", "paper": f"no change after {n_after} neurons (real data)",
+                 "companion": f"MSE({n_until})/MSE({n_after}) as the toolbox runs it, {tb['runs']} runs "
+                              f"({rounding.draws_phrase(study)}): median {tb['median']:.2g}, 5–95 % "
+                              f"{tb['5%']:.2g} – {tb['95%']:.2g}; flat (less than {ex.FLAT_SHARE:.0%} lower) in "
+                              f"{tb['flat runs']} of them" + ("" if holds else ", under 95 %: one draw's plateau")
+                              + f"; with the stable selection median {st['median']:.2g}, flat in {st['flat runs']} "
+                              "(chapter 4, What rounding decides)",
+                 "verdict": claim_verdict(holds)})
+    return rows
 
 
 def _network_rows(res: dict) -> list[dict]:
     rows = []
     for r in _network_ranges(res):
-        if r["network"] == "MLP":
-            item, what, link = (f"MLP MSE, {r['data']} data", f"test MSE over {len(SEEDS)} seeds and both trainlm "
-                                "scalings", "chapter 3, Which trainlm")
-        else:
-            item, what, link = (f"RBF MSE, {r['data']} data, {r['neurons']} neurons", f"training MSE over "
-                                f"{len(SEEDS)} seeds and {r['variants']} newrb variants",
-                                "chapter 4, What the numerics decide")
-        companion = (f"{what}: {r['lo']:.2g} – {r['hi']:.2g}; the paper's value lies {r['side']} the range ({link})"
-                     + ("; reached by: " + ", ".join(r["reached by"]) if r["reached by"] else ""))
-        rows.append({"item": item, "paper": _g(r["paper"]), "companion": companion,
+        if r["network"] != "MLP":
+            continue
+        companion = (f"test MSE over {len(SEEDS)} seeds and both trainlm scalings: {r['lo']:.2g} – {r['hi']:.2g}; "
+                     f"the paper's value lies {r['side']} the range (chapter 3, Which trainlm)")
+        rows.append({"item": f"MLP MSE, {r['data']} data", "paper": _g(r["paper"]), "companion": companion,
                      "verdict": REPRODUCED if r["side"] == "inside" else DIFFERS})
+    rbf = _rbf_rows(res["rounding"])
+    rows += rbf[:-1]
     mlp_n = next(r for r in res["mlp"] if r.data == "normalized" and r.seed == 0).model
     rows.append({"item": "MLP curve, Section 4.2", "paper": "rapid fall over the first 10 epochs, then mild slope",
                  "companion": f"MSE falls {mlp_n.loss_curve_[0] / mlp_n.loss_curve_[10]:.3g}× in 10 epochs, "
@@ -200,17 +244,7 @@ def _network_rows(res: dict) -> list[dict]:
                               + ", ".join(str(_kink(r.model.loss_curve_, 20)) for r in res["mlp"] if r.data == "normalized")
                               + "; each where μ drops by a decade: run-dependent, not a property of the method",
                  "verdict": DIFFERS})
-    plateau = ex.rbf_plateau(ex.rbf_curves(res["rbf_variants"]))
-    real = plateau[plateau.data == "real"].set_index("variant")
-    tb, st = real.loc["toolbox"], real.loc["stable selection"]
-    n_after, n_until = RBF["neurons_at_mse_real"], RBF["max_neurons"]
-    rows.append({"item": "RBF plateau, Section 4.3", "paper": f"no change after {n_after} neurons (real data)",
-                 "companion": f"MSE({n_until})/MSE({n_after}) as the toolbox runs it: {tb['min']:.2g} – {tb['max']:.2g} "
-                              f"over {tb['seeds']} seeds, flat (less than {ex.FLAT_SHARE:.0%} lower) on "
-                              f"{tb['flat seeds']} of them, with up to {tb['repeat picks between (max)']} repeat picks "
-                              f"in between; with the stable selection {st['min']:.2g} – {st['max']:.2g} "
-                              "(chapter 4, What the numerics decide)",
-                 "verdict": claim_verdict(bool(tb["flat seeds"] == tb["seeds"]))})
+    rows.append(rbf[-1])
     for r in ex.fractions_table(res["mlp"] + res["rbf"]).itertuples(index=False):
         rows.append({"item": f"Section 4.4, {r.network} {r.data}, {r.paper}", "paper": r.paper,
                      "companion": f"share below the level: {r[3]:.3f} (range {r.range})",
@@ -381,7 +415,7 @@ _SECTIONS = {
     "Section 4: 4818": "02_data.ipynb#the-data-set",
     "Section 4.1": "03_mlp.ipynb",
     "MLP": "03_mlp.ipynb",
-    "RBF": "04_rbf.ipynb",
+    "RBF": "04_rbf.ipynb#what-rounding-decides",
     "Section 4.4": "05_errors.ipynb",
     "'proper accuracy'": "06_speed.ipynb",
     "goal error": "05_errors.ipynb",
