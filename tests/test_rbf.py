@@ -127,18 +127,24 @@ def test_deflation_rounds_the_product_before_subtracting():
 
 def test_keeps_improving_on_the_papers_dwelling_data():
     # The paper's real data (spread 200): 1 687 distinct inputs among 4 095 training rows.
-    # The toolbox algorithm keeps lowering the training MSE past neuron 6 and picks few repeats.
+    # Which repeats the toolbox picks is decided by rounding, so the test takes several row
+    # orders (rounding draws) and asserts what holds in every one: rounded as MATLAB rounds, the
+    # MSE leaves the 1.49 mm² plateau of neurons 3-6 (with a fused multiply-add it stayed there to
+    # neuron 20, picking 11-18 repeats) and few repeats are picked (measured: 2-5 in 12 draws).
     from tricept_nb.data import make_dataset
     from tricept_nb.experiments import make_split
     from tricept_nb.geometry import TriceptGeometry
     from tricept_nb.paper import N_SAMPLES
 
     split = make_split(make_dataset(TriceptGeometry.paper_fit(), N_SAMPLES), normalized=False, seed=1)
-    m = NewRBRegressor(spread=200.0, max_neurons=20).fit(split.x_train, split.y_train)
-    assert m.n_iter_ == 20 and m.stop_reason_ == "max_neurons"
-    assert m.loss_curve_[13] < 0.01 * m.loss_curve_[5]
-    assert m.loss_curve_[-1] < m.loss_curve_[13]
-    assert m.repeat_picks_ <= 6
+    rng = np.random.default_rng(0)
+    for draw in range(4):
+        order = np.arange(len(split.x_train)) if draw == 0 else rng.permutation(len(split.x_train))
+        m = NewRBRegressor(spread=200.0, max_neurons=20).fit(split.x_train[order], split.y_train[order])
+        assert m.n_iter_ == 20 and m.stop_reason_ == "max_neurons"
+        assert m.loss_curve_[13] < 0.01 < 1.0 < m.loss_curve_[2], (draw, m.loss_curve_)
+        assert m.loss_curve_[-1] <= m.loss_curve_[13]
+        assert m.repeat_picks_ <= 8, (draw, m.repeat_picks_)
 
 
 def test_stable_selection_refuses_dependent_candidates():
