@@ -45,7 +45,7 @@ def headline_markdown(results: dict | None = None) -> str:
              for r in ranges if r["network"] == "MLP"]
     # newrb's MSE is decided by rounding: its 5–95 % band over seeds × row orders.
     parts += [f"RBF {r['data']} training MSE at {r['neurons']} neurons, 5–95 % of {r['runs']} runs "
-              f"{r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']}; below {r['above']} of the runs)"
+              f"{r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']} the band; lower than {r['above']} of the runs)"
               for r in ranges if r["network"] == "RBF"]
     fewest, most = report._toolbox_repeats(res)
     n_seeds = len({r.seed for r in res["mlp"]})
