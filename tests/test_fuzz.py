@@ -539,6 +539,16 @@ def build_cases() -> list[Case]:
               {"table": None}, {"table": "df"}),
         _case("figures.fig_rbf_variants", lambda curves, paper: _m("figures").fig_rbf_variants(curves, paper),
               {"curves": None, "paper": {}}, {"curves": "df"}),
+        _case("figures.fig_rbf_rounding", lambda runs, paper: _m("figures").fig_rbf_rounding(runs, paper),
+              {"runs": None, "paper": {}}, {"runs": "df"}),
+        _case("rounding.row_order", lambda n_rows, seed, draw: _m("rounding").row_order(n_rows, seed, draw),
+              {"n_rows": 10, "seed": 0, "draw": 1}, {"n_rows": "count", "seed": "seed", "draw": "seed"}),
+        _case("rounding.rounding_draw",
+              lambda df, neurons, spread: _m("rounding").rounding_draw(df, False, 0, 1, neurons=neurons, spread=spread),
+              {"df": _dataset(), "neurons": 3, "spread": 200.0}, {"neurons": "count", "spread": "positive"}),
+        _case("rounding.rounding_study",
+              lambda df, seeds, n_draws: _m("rounding").rounding_study(df, seeds, n_draws, neurons=3, n_jobs=1),
+              {"df": _dataset(), "seeds": [0], "n_draws": 1}, {"df": "df", "seeds": "seeds", "n_draws": "count0"}),
         _case("figures.fig2_mlp_diagram", lambda model, inputs: _m("figures").fig2_mlp_diagram(model, inputs),
               {"model": SCALED[0].model, "inputs": ("a", "b", "c")}, {"model": "callable"},
               exact={"model": [SCALED[1].model], "inputs": [("a",), None, (1, 2, 3)]}),
@@ -725,17 +735,21 @@ FROM_RESULTS = {
     "conditioning": {"conditioning_finding", "conditioning_verdict"},
     "animation": {"passive_leg_finding"},
     "book": {"word_list"},
+    "rounding": {"distribution_table", "paper_side", "side_verdict", "seed_spread", "repeat_pick_summary",
+                 "plateau_distribution", "distribution_sentence", "distribution_verdicts", "plateau_holds",
+                 "plateau_sentence", "repeat_pick_sentence", "draws_phrase"},
 }
 NO_INPUT.update({
     "forward": {"MACHINING_ACCURACY_MM"},
     "baselines": {"PAPER_NETWORKS"},
     "conditioning": NO_INPUT["conditioning"] | {"ILL_CONDITIONED", "WELL_CONDITIONED"},
+    "rounding": {"N_DRAWS", "N_JOBS", "QUANTILES", "PAPER_AT"},
 })
 
 MODULES = ("geometry", "kinematics", "trajectory", "data", "reconstruction", "forward", "sensitivity",
            "baselines", "speed", "bench", "symbolic", "widgets", "notebook", "cache", "provenance",
            "experiments", "figures", "report", "paper", "paths", "rbf", "mlp", "validation", "verdicts",
-           "sweeps", "book", "readme", "conditioning", "animation")
+           "sweeps", "book", "readme", "conditioning", "animation", "rounding")
 
 
 def classify(case: Case, param: str, value) -> tuple[str, str]:
