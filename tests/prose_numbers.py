@@ -26,6 +26,7 @@ ALLOWED = {
     "R2012b": "a MATLAB release name",
     "70/15/15": "dividerand's default shares, fixed by the toolbox",
     "15 %": "dividerand's default test share, fixed by the toolbox",
+    "95 %": "the upper quantile of chapter 4's verdict rule (rounding.QUANTILES), a definition",
     "10": "trainlm's μ factors mu_dec 0.1 and mu_inc 10, toolbox defaults",
     "3.11": "a supported Python version",
     "3.12": "a supported Python version",
