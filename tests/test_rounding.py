@@ -131,9 +131,15 @@ def test_plateau_sentence_on_both_sides_of_the_share():
         assert row["flat runs"] == flat and row["runs"] == 100
         s = rounding.plateau_sentence(row)
         assert f"in {flat} of 100 runs" in s and s.endswith(f'Verdict on "no change": **{verdict}**.')
-        assert ("is a draw" in s) == (6 <= flat <= 94)
-        assert ("does not give the paper's plateau" in s) == (flat <= 5)
-        assert ("is a property of the algorithm" in s) == (flat >= 95)
+        assert ("is not a property of the algorithm" in s) == (flat <= 94)
+        assert ("plateau is a property of the algorithm" in s) == (flat >= 95)
+    # Below the threshold the words do not depend on how far below (no second line to cross).
+    texts = set()
+    for flat in (4, 6):
+        at20 = np.where(np.arange(100) < flat, 0.95, 0.5)
+        row = rounding.plateau_distribution(pd.concat([base, _runs({"toolbox": at20}, neurons=20)])).iloc[0]
+        texts.add(rounding.plateau_sentence(row).split(" runs, ", 1)[1])
+    assert len(texts) == 1
     with pytest.raises(ValueError, match="after=14"):
         rounding.plateau_distribution(base[base.neurons == 14].assign(neurons=13))
 

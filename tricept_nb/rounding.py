@@ -369,18 +369,17 @@ def plateau_sentence(row, *, after: int = RBF["neurons_at_mse_real"], until: int
                      share: float = QUANTILES[1]) -> str:
     """One row of :func:`plateau_distribution` as a whole sentence with the verdict on the
     paper's "no change": it holds as a property of the algorithm when the MSE stays flat in at
-    least ``share`` of the runs (:func:`plateau_holds`); in at most ``1 − share`` of them the
-    variant does not give it; in between it is a draw."""
+    least ``share`` of the runs (:func:`plateau_holds`), else it is not."""
     lo_key, hi_key = (k for k in row.keys() if str(k).endswith("%"))
     flat, n = int(row["flat runs"]), int(row["runs"])
     holds = plateau_holds(row, share)
     return (f"{str(row['data']).capitalize()} data, {row['variant']}: MSE({until})/MSE({after}) has median "
             f"{row['median']:.2g} ({lo_key}–{hi_key}: {row[lo_key]:.2g} – {row[hi_key]:.2g}); it stays flat (falls by "
             f"less than {FLAT_SHARE:.0%}) in {flat} of {n} runs, "
+            # One wording for every share short of the threshold: a second one at 5 % would flip
+            # with the machine's draws for a variant near it (stable selection: 4 of 105).
             + ("so the paper's plateau is a property of the algorithm" if holds else
-               f"fewer than {share:.0%} of them, so the paper's plateau is a draw, not a property of the algorithm"
-               if flat > (1 - share) * n else
-               f"at most {1 - share:.0%} of them, so this variant does not give the paper's plateau")
+               f"fewer than {share:.0%} of them, so the paper's plateau is not a property of the algorithm")
             + f". Verdict on \"no change\": **{REPRODUCED if holds else DIFFERS}**.")
 
 
