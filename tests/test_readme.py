@@ -25,3 +25,15 @@ def test_check_fails_on_a_stale_readme(tmp_path, monkeypatch, capsys):
 def test_the_committed_readme_has_the_block():
     text = readme.README.read_text(encoding="utf-8")
     assert text.count(readme.BEGIN) == 1 and text.count(readme.END) == 1
+
+
+def test_check_compares_words_and_tolerates_a_machine_s_numbers(tmp_path, monkeypatch):
+    from tricept_nb import readme
+
+    monkeypatch.setattr(readme, "headline_markdown", lambda: "- **Networks** RBF 2.1e-08 – 5.6e-05 (paper 8.87e-10, below).\n")
+    path = tmp_path / "README.md"
+    body = "intro\n\n" + readme.BEGIN + "\n- **Networks** RBF {} – 5.6e-05 (paper 8.87e-10, {}).\n" + readme.END + "\n"
+    path.write_text(body.format("2.3e-08", "below"), encoding="utf-8")
+    assert readme.main(["--check", "--readme", str(path)]) == 0
+    path.write_text(body.format("2.1e-08", "inside"), encoding="utf-8")
+    assert readme.main(["--check", "--readme", str(path)]) == 1
