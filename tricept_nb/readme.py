@@ -3,8 +3,8 @@
 ``python -m tricept_nb.readme`` rewrites the block between the two markers of README.md;
 ``--check`` only compares, and exits with status 1 (naming the difference) when the committed
 block's words are not what the current results give; its numbers may differ (it lists them),
-since newrb's are drawn by the machine's rounding and every number is compared in its chapter. ``make readme`` runs the first, ``make test`` the
-second. Only results that do not vary between runs enter the block: no timings.
+since newrb's are drawn by the machine's rounding and every number is compared in its chapter.
+``make readme`` runs the first, ``make test`` the second. Only results that do not vary between runs enter the block: no timings.
 """
 
 from __future__ import annotations
