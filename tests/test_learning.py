@@ -111,55 +111,59 @@ STEADY_MLP = {(5, 500): 0.5, (10, 500): 0.004, (5, 2000): 0.3, (10, 2000): 0.000
 
 
 def test_learning_verdict_nothing_reached():
-    # The RBF's best, 0.031 mm, is more than RBF_MARGIN times 10 µm away: not reached, for certain.
-    curves = {"machine_size": _curve(UNSTEADY_MLP, {(100, 250): 0.4, (200, 250): 0.05, (100, 500): 0.25,
-                                                    (200, 500): 0.035, (400, 500): 0.031})}
+    # The RBF's best, 0.06 mm, is more than RBF_MARGIN times 10 µm away: not reached, for certain.
+    curves = {"machine_size": _curve(UNSTEADY_MLP, {(10, 250): 50.0, (100, 250): 0.4, (200, 250): 0.09,
+                                                    (100, 500): 0.25, (200, 500): 0.07, (400, 500): 0.06})}
     text = le.learning_verdict(curves, {"machine_size": _refs(0.065)}, 200)
     assert "On the machine-size platform nothing in the sweep reaches 10 µm." in text
     assert "reached: yes" not in text and " reaches 10 µm with" not in text
     assert "do not help steadily within 200 LM epochs" in text
-    assert "largest error falls with its neurons, from 0.4 mm at 100 to 0.031 mm at 400 (500 poses)" in text
+    assert "largest error falls with its neurons, from 50 mm at 10 to 0.06 mm at 400 (500 poses)" in text
     assert "not steadily" not in text
-    # 0.05 -> 0.035 at 200 neurons: less than the factor rounding moves newrb by.
-    assert "; more samples change it by less than a factor 3 (with 200 neurons: 0.05 mm from 250 poses" in text
+    # 0.09 -> 0.07 at 200 neurons: far less than the factor two newrb results can differ by.
+    assert ("; whether more samples lower it, rounding decides (less than a factor 25 apart) (with 200 neurons: "
+            "0.09 mm from 250 poses") in text
     assert "misses by 0.065 mm, more than 10 µm." in text
     assert "Nothing but the closed form comes within 1 µm." in text
 
 
-@pytest.mark.parametrize("rbf_best, side", [(0.0033, "reaches"), (0.0034, "line"), (0.0099, "line"),
-                                             (0.0101, "line"), (0.0299, "line"), (0.0301, "not")])
+@pytest.mark.parametrize("rbf_best, side", [(0.0019, "reaches"), (0.0021, "line"), (0.0099, "line"),
+                                             (0.0101, "line"), (0.049, "line"), (0.051, "not")])
 def test_the_rbf_reaches_a_threshold_only_beyond_rounding(rbf_best, side):
-    # newrb is decided by rounding (a factor 2 between two machines): an RBF is on one side of
-    # 10 µm only beyond a factor RBF_MARGIN = 3; between, the sentence says rounding decides.
+    # newrb is decided by rounding (one result moved by 4.85x between two machines): an RBF is on
+    # one side of 10 µm only beyond a factor RBF_MARGIN = 5; between, the sentence says rounding decides.
     rbf = {(100, 500): 0.3, (200, 500): rbf_best}
     text = le.learning_verdict({"paper_fit": _curve(UNSTEADY_MLP, rbf)}, {"paper_fit": _refs(0.02)}, 200)
-    assert le.RBF_MARGIN == 3
+    phrase = le.reach_phrase(_curve(UNSTEADY_MLP, rbf), 0.01)
+    assert le.RBF_MARGIN == 5 and le.RBF_TREND == 25
     if side == "reaches":
         assert "the RBF network reaches 10 µm, with a margin beyond rounding's reach, with 200 neurons" in text
+        assert phrase.startswith("RBF 200 on 500 poses")
     elif side == "line":
-        assert f"the MLP does not and the RBF network comes to the 10 µm line (its best, {rbf_best:.3g} mm" not in text
         assert f"the RBF network comes to the 10 µm line (its best, {rbf_best:.3g} mm with 200 neurons" in text
         assert "rounding decides which side newrb lands on" in text and "nothing in the sweep" not in text
+        assert phrase.startswith("RBF at the line (its best") and "rounding decides the side" in phrase
     else:
         assert "nothing in the sweep reaches 10 µm" in text and "line" not in text
+        assert phrase.startswith("none of the sizes tried (best RBF 200")
 
 
 def test_learning_verdict_reached_on_both_sides_of_each_threshold():
-    # The MLP at 0.0008 mm reaches 1 µm and 10 µm (LM is robust: no margin); the RBF at 0.003 mm
-    # reaches 10 µm beyond rounding and rises more than threefold at 400.
-    rbf = {(100, 250): 0.3, (200, 250): 0.02, (100, 500): 0.1, (200, 500): 0.003, (400, 500): 0.0127}
+    # The MLP at 0.0008 mm reaches 1 µm and 10 µm (LM is robust: no margin); the RBF at 0.001 mm
+    # reaches 10 µm beyond rounding and rises more than 25-fold at 400.
+    rbf = {(100, 250): 0.3, (200, 250): 0.03, (100, 500): 0.1, (200, 500): 0.001, (400, 500): 0.03}
     curves = {"paper_fit": _curve(STEADY_MLP, rbf)}
     text = le.learning_verdict(curves, {"paper_fit": _refs(0.0009)}, 200)
     assert "On the reconstructed `paper_fit`" in text and "nothing in the sweep" not in text
     assert ("the MLP reaches 10 µm with 10 hidden neurons from 500 poses and the RBF network reaches 10 µm, with a "
             "margin beyond rounding's reach, with 200") in text
     assert "The MLP improves steadily with hidden neurons and samples, to 0.0008 mm" in text
-    assert "but not steadily: from 200 to 400 neurons (500 poses) its error rises from 0.003 to 0.0127 mm" in text
-    assert ", and more samples lower it (with 200 neurons: 0.02 mm from 250 poses and 0.003 mm from 500 poses)" in text
+    assert "but not steadily: from 200 to 400 neurons (500 poses) its error rises from 0.001 to 0.03 mm" in text
+    assert ", and more samples lower it (with 200 neurons: 0.03 mm from 250 poses and 0.001 mm from 500 poses)" in text
     assert "misses by 0.0009 mm, within 10 µm." in text
     assert ("Within 1 µm: the MLP with 10 hidden neurons on `paper_fit` and chapter 8's kernel ridge (Gaussian) on "
             "`paper_fit`, besides the closed form.") in text
-    rbf[(400, 500)] = 0.0089                  # a rise of less than threefold is not read as one
+    rbf[(400, 500)] = 0.02                  # a rise of less than 25-fold is not read as one
     text = le.learning_verdict({"paper_fit": _curve(STEADY_MLP, rbf)}, {"paper_fit": _refs(0.0009)}, 200)
     assert "not steadily" not in text
     # The MLP at 0.0101 mm does not reach 10 µm (no margin for LM); nothing within 1 µm.
@@ -169,12 +173,13 @@ def test_learning_verdict_reached_on_both_sides_of_each_threshold():
     mlp[(10, 500)] = 0.0099
     text = le.learning_verdict({"paper_fit": _curve(mlp, {(100, 500): 0.5})}, {"paper_fit": _refs(0.0011)}, 200)
     assert "the MLP reaches 10 µm with 10 hidden neurons" in text
+    assert le.reach_phrase(_curve(mlp, {(100, 500): 0.5}), 0.01) == "MLP 10 on 500 poses (9.9 µm)"
 
 
 def test_learning_verdict_samples_that_do_not_help():
-    rbf = {(100, 250): 0.1, (200, 250): 0.01, (100, 500): 0.2, (200, 500): 0.031}
+    rbf = {(100, 250): 0.1, (200, 250): 0.001, (100, 500): 0.2, (200, 500): 0.03}
     text = le.learning_verdict({"machine_size": _curve(UNSTEADY_MLP, rbf)}, {"machine_size": _refs(0.06)}, 50)
-    assert "; more samples do not help steadily (with 200 neurons: 0.01 mm from 250 poses and 0.031 mm" in text
+    assert "; more samples do not help steadily (with 200 neurons: 0.001 mm from 250 poses and 0.03 mm" in text
     assert "more samples lower it" not in text
 
 

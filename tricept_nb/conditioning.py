@@ -251,6 +251,9 @@ def conditioning_study(geometry_preset: str, n_box: int = 20000, n_grid: int = 6
     """
     geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
     n_box = check_count(n_box, "n_box", minimum=10)
+    # Checked before the networks are trained (condition_slices checks it again): a bad n_grid
+    # is refused at once, not after a minute of training.
+    n_grid = check_count(n_grid, "n_grid", minimum=2, maximum=400)
     seed = check_seed(seed)
     mlp, rbf = trained_pair(geometry, seed)
     poses = random_workspace_poses(n_box, seed + 11)

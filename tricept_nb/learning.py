@@ -39,7 +39,7 @@ from .validation import (
 
 __all__ = ["THRESHOLDS_MM", "evaluation_poses", "box_training_set", "mlp_point", "rbf_curve",
            "learning_curves", "smallest_reaching", "reference_rows", "learning_verdict",
-           "learning_speed_verdict", "RBF_MARGIN"]
+           "learning_speed_verdict", "reach_phrase", "RBF_MARGIN", "RBF_TREND"]
 
 #: Machine-tool accuracies [mm] the chapter asks for: 10 µm and 1 µm.
 THRESHOLDS_MM = (0.01, 0.001)
@@ -305,12 +305,15 @@ def _first_rise(sub: pd.DataFrame, along: str, within: str, factor: float = 1.0)
     return None
 
 
-#: newrb's results on the same data move by up to this factor with the machine's rounding (another
-#: BLAS kernel, another order of the rows: chapter 4; the largest errors of this chapter's RBF
-#: networks moved by a factor 2.1 between an AVX-512 and an AVX2 machine). An RBF result is said to
-#: be on one side of a threshold, or to rise or fall, only beyond this factor; within it, the
-#: sentence says that rounding decides.
-RBF_MARGIN = 3.0
+#: newrb's results on the same data move by up to this factor with the machine's rounding: the
+#: largest single move measured in this chapter's sweep was 4.85 (paper_fit, 200 neurons from 500
+#: poses, 7.8 µm on an AVX-512 machine, 37.6 µm as an AVX2 one computes), the best network of a
+#: sweep moved by up to 2.1. An RBF result is said to be on one side of a threshold only beyond
+#: this factor; within it, the sentence says that rounding decides.
+RBF_MARGIN = 5.0
+#: Two newrb results can each move by RBF_MARGIN, so one is said to be larger than the other (a
+#: rise with neurons, a gain from samples) only beyond its square.
+RBF_TREND = RBF_MARGIN**2
 
 
 def _rbf_side(error: float, threshold: float) -> str:
@@ -318,6 +321,34 @@ def _rbf_side(error: float, threshold: float) -> str:
     if error <= threshold / RBF_MARGIN:
         return "yes"
     return "no" if error > threshold * RBF_MARGIN else "line"
+
+
+def reach_phrase(table: pd.DataFrame, threshold: float) -> str:
+    """What of a :func:`learning_curves` table reaches ``threshold`` [mm], for the report: the
+    smallest MLP that does, the RBF only beyond :data:`RBF_MARGIN` (or "at the line" within it),
+    else the best network of the sweep."""
+    table = check_dataframe(table, "table", _COLUMNS)
+    threshold = check_real(threshold, "threshold", minimum=0.0, exclusive_minimum=True)
+    parts = []
+    mlp = table[(table["network"] == "MLP") & (table["max |error| [mm]"] <= threshold)]
+    if len(mlp):
+        r = mlp.sort_values(["size", "samples"], kind="stable").iloc[0]
+        parts.append(f"MLP {int(r['size'])} on {int(r['samples'])} poses ({r['max |error| [mm]'] * 1000:.2g} µm)")
+    rbf = table[table["network"] == "RBF"]
+    if len(rbf):
+        best = rbf.loc[rbf["max |error| [mm]"].idxmin()]
+        side = _rbf_side(float(best["max |error| [mm]"]), threshold)
+        if side == "yes":
+            r = rbf[rbf["max |error| [mm]"] <= threshold / RBF_MARGIN].sort_values(["size", "samples"], kind="stable").iloc[0]
+            parts.append(f"RBF {int(r['size'])} on {int(r['samples'])} poses ({r['max |error| [mm]'] * 1000:.2g} µm)")
+        elif side == "line":
+            parts.append(f"RBF at the line (its best {best['max |error| [mm]'] * 1000:.2g} µm, {int(best['size'])} on "
+                         f"{int(best['samples'])} poses; within a factor {RBF_MARGIN:g}, rounding decides the side)")
+    if parts:
+        return ", ".join(parts)
+    best = table.loc[table["max |error| [mm]"].idxmin()]
+    return (f"none of the sizes tried (best {best['network']} {int(best['size'])}, "
+            f"{best['max |error| [mm]'] * 1000:.2g} µm)")
 
 
 def _reach_sentence(geometry: str, best: pd.DataFrame, threshold: float, table: pd.DataFrame) -> str:
@@ -365,12 +396,12 @@ def _rbf_sentence(sub: pd.DataFrame) -> str:
     first = sub.sort_values(["size", "samples"], kind="stable").iloc[0]
     e_best, e_first = float(best["max |error| [mm]"]), float(first["max |error| [mm]"])
     to = f"{e_best:.3g} mm at {int(best['size'])} ({int(best['samples'])} poses)"
-    if e_best < e_first / RBF_MARGIN:
+    if e_best < e_first / RBF_TREND:
         text = f"The RBF network's largest error falls with its neurons, from {e_first:.3g} mm at {int(first['size'])} to {to}"
     else:
         text = (f"The RBF network's largest error does not fall beyond rounding with its neurons ({e_first:.3g} mm at "
                 f"{int(first['size'])}, at best {to})")
-    rise = _first_rise(sub, "size", "samples", factor=RBF_MARGIN)
+    rise = _first_rise(sub, "size", "samples", factor=RBF_TREND)
     if rise is not None:
         n, lo, hi, e_lo, e_hi = rise
         text += (f", but not steadily: from {int(lo)} to {int(hi)} neurons ({int(n)} poses) its error rises from "
@@ -380,17 +411,17 @@ def _rbf_sentence(sub: pd.DataFrame) -> str:
         common = max(set.intersection(*(set(g["size"]) for _, g in groups)))
         errors = [float(g.loc[g["size"] == common, "max |error| [mm]"].iloc[0]) for _, g in groups]
         steps = list(zip(errors, errors[1:], strict=False))
-        if all(b < a / RBF_MARGIN for a, b in steps):
+        if all(b < a / RBF_TREND for a, b in steps):
             words = ", and more samples lower it"
-        elif any(b > a * RBF_MARGIN for a, b in steps):
+        elif any(b > a * RBF_TREND for a, b in steps):
             words = "; more samples do not help steadily"
         else:
-            words = f"; more samples change it by less than a factor {RBF_MARGIN:g}"
+            words = f"; whether more samples lower it, rounding decides (less than a factor {RBF_TREND:g} apart)"
         text += words + (f" (with {int(common)} neurons: "
                          + word_list([f"{e:.3g} mm from {int(n)} poses" for e, (n, _) in zip(errors, groups, strict=True)])
                          + ")")
-    return (text + f". (newrb's errors move by up to a factor of about {RBF_MARGIN:g} with the machine's rounding, "
-            "so smaller steps are not read as a trend.)")
+    return (text + f". (One newrb result moves by up to a factor of about {RBF_MARGIN:g} with the machine's rounding, "
+            f"so two of them are read as a trend only beyond a factor {RBF_TREND:g}.)")
 
 
 def _checked(curves: dict, references: dict, thresholds):

@@ -19,6 +19,7 @@ from .book import as_printed
 from .cache import cached
 from .data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
 from .geometry import TriceptGeometry
+from .learning import reach_phrase
 from .mlp import LMRegressor
 from .paper import GOAL_ERROR, MLP, N_SAMPLES, RBF, TABLE1, TABLE2, TABLE_COLUMNS, TABLE_ROWS
 from .provenance import read_manifest
@@ -270,15 +271,8 @@ def _beyond_rows(res: dict) -> list[dict]:
         parts = []
         for g, curves in res["learning"].items():
             for target in (0.01, 0.001):
-                ok = curves[curves["max |error| [mm]"] <= target]
-                if len(ok):
-                    best = ok.sort_values(["size", "samples"]).iloc[0]
-                    parts.append(f"{g}, {target * 1000:g} µm: {best['network']} {int(best['size'])} on "
-                                 f"{int(best['samples'])} poses ({best['max |error| [mm]'] * 1000:.2g} µm)")
-                else:
-                    best = curves.sort_values("max |error| [mm]").iloc[0]
-                    parts.append(f"{g}, {target * 1000:g} µm: none of the sizes tried (best {best['network']} "
-                                 f"{int(best['size'])}, {best['max |error| [mm]'] * 1000:.2g} µm)")
+                # newrb's results are read against a threshold only beyond rounding's reach.
+                parts.append(f"{g}, {target * 1000:g} µm: {reach_phrase(curves, target)}")
         rows.append({"item": "'proper accuracy', what it would take (chapter 12)",
                      "paper": "the networks replace the kinematics with proper accuracy",
                      "companion": "trained on poses of the whole box, the smallest network reaching a maximum error "
