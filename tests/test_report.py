@@ -82,7 +82,9 @@ def test_beyond_the_paper_rows_name_their_chapters():
            "conditioning": {"paper_fit": {"per_pose": kappa, "correlations": {"MLP pose error [mm]": 0.5}}}}
     rows = {r["item"]: r for r in report._beyond_rows(res)}
     learning = rows["'proper accuracy', what it would take (chapter 12)"]
-    assert "paper_fit, 10 µm: RBF 200 on 500 poses (7.8 µm)" in learning["companion"]
+    # newrb's 7.8 µm is within a factor 5 of 10 µm: the side is rounding's (learning.RBF_MARGIN).
+    assert ("paper_fit, 10 µm: RBF at the line (its best 7.8 µm, 200 on 500 poses; within a factor 5, rounding "
+            "decides the side)") in learning["companion"]
     assert "paper_fit, 1 µm: none of the sizes tried (best RBF 200, 7.8 µm)" in learning["companion"]
     assert report.section_of(learning["item"]) == "12_learning_curves.ipynb"
     cond = rows["Section 4: the workspace's conditioning (chapter 11)"]

@@ -327,7 +327,7 @@ def reach_phrase(table: pd.DataFrame, threshold: float) -> str:
     """What of a :func:`learning_curves` table reaches ``threshold`` [mm], for the report: the
     smallest MLP that does, the RBF only beyond :data:`RBF_MARGIN` (or "at the line" within it),
     else the best network of the sweep."""
-    table = check_dataframe(table, "table", _COLUMNS)
+    table = check_dataframe(table, "table", _COLUMNS[:4])
     threshold = check_real(threshold, "threshold", minimum=0.0, exclusive_minimum=True)
     parts = []
     mlp = table[(table["network"] == "MLP") & (table["max |error| [mm]"] <= threshold)]
