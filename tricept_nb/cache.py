@@ -115,7 +115,7 @@ NUMERIC_ENVIRONMENT = ("NPY_DISABLE_CPU_FEATURES", "NPY_ENABLE_CPU_FEATURES", "O
 
 def numeric_environment() -> dict[str, str]:
     """What decides the rounding of the same code on this machine: the CPU (its model and the
-    features numpy dispatches to) and the variables of :data:`NUMERIC_ENVIRONMENT`.
+    features numpy dispatches to) and the variables of ``NUMERIC_ENVIRONMENT``.
 
     Results computed under one of these are not reused under another: a cached newrb fit from an
     AVX-512 machine is not the fit an AVX2 machine computes.
