@@ -146,7 +146,7 @@ def rounding_study(df: pd.DataFrame, seeds, n_draws: int = N_DRAWS, *, neurons: 
                    spread=(RBF["spread_normalized"], RBF["spread_real"]), at=PAPER_AT,
                    n_jobs: int | None = N_JOBS) -> dict:
     """:func:`rounding_draw` for every seed, draw 0…``n_draws`` and kind of data, as independent
-    tasks of :func:`~tricept_nb.sweeps.run_sweep` (the same bits for any ``n_jobs``).
+    tasks of ``tricept_nb.sweeps.run_sweep`` (the same bits for any ``n_jobs``).
 
     Parameters
     ----------
