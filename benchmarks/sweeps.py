@@ -11,7 +11,7 @@ import time
 import pandas as pd
 from distributed import Client, LocalCluster
 
-from tricept_nb.sweeps import geometry_sweep
+from tricept_nb.sensitivity import geometry_sweep
 
 
 def main(n_points: int = 7, n_seeds: int = 3) -> int:

@@ -2,14 +2,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from tricept_nb import book
+from tricept_nb import book, text
 from tricept_nb.paper import TABLE1
 
 
 @pytest.mark.parametrize("value, printed", [(470.2868, "470.2868"), (6649422.0, "6649422"), (-6e-4, "-6e-4"),
                                             (0.0, "0"), (426.0, "426"), (1.6e-9, "1.6e-9"), ("26.86.7", "26.86.7")])
 def test_as_printed_writes_the_papers_numbers_as_printed(value, printed):
-    assert book.as_printed(value) == printed
+    assert text.as_printed(value) == printed
 
 
 def test_markdown_table_has_no_index_one_format_per_column_and_dashes_for_missing():
@@ -23,8 +23,8 @@ def test_markdown_table_has_no_index_one_format_per_column_and_dashes_for_missin
 
 
 def test_fixed_never_prints_negative_zero():
-    assert book.fixed(4)(-1e-12) == "0.0000"
-    assert book.fixed(2, sign=True)(-0.004) == "+0.00"
+    assert text.fixed(4)(-1e-12) == "0.0000"
+    assert text.fixed(2, sign=True)(-0.004) == "+0.00"
 
 
 def test_statistics_beside_printed_is_one_row_per_cell():
@@ -43,15 +43,15 @@ def test_download_links_are_relative_to_the_chapters(tmp_path):
 
 
 def test_word_list_reads_as_prose():
-    assert book.word_list(["a"]) == "a"
-    assert book.word_list(["a", "b"]) == "a and b"
-    assert book.word_list(["a", "b", "c"], "or") == "a, b or c"
+    assert text.word_list(["a"]) == "a"
+    assert text.word_list(["a", "b"]) == "a and b"
+    assert text.word_list(["a", "b", "c"], "or") == "a, b or c"
     with pytest.raises(ValueError, match="at least one"):
-        book.word_list([])
+        text.word_list([])
 
 
 def test_rounding_level_prints_residuals_of_a_few_ulps_as_a_bound():
-    from tricept_nb.book import rounding_level
+    from tricept_nb.text import rounding_level
 
     fmt = rounding_level(".3g")
     assert fmt(2.27e-13) == fmt(1.14e-13) == "< 1e-09"

@@ -8,7 +8,7 @@ from tricept_nb import TriceptGeometry, inverse_kinematics
 from tricept_nb import compiled as co
 from tricept_nb.data import make_dataset
 from tricept_nb.experiments import make_split, run_mlp, run_rbf
-from tricept_nb.speed import ScaledModel
+from tricept_nb.scaled import ScaledModel
 
 
 @pytest.fixture(scope="module")

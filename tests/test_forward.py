@@ -4,7 +4,7 @@ from numpy.testing import assert_allclose
 
 from tricept_nb import TriceptGeometry
 from tricept_nb.forward import newton_summary, pose_errors, singularity_bins, surrogate_table, train_surrogates
-from tricept_nb.speed import random_workspace_poses
+from tricept_nb.workspace import random_workspace_poses
 
 
 def test_pose_errors():

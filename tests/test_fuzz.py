@@ -151,7 +151,7 @@ def _scaled_models(X, Y):
     # Two tiny fitted networks wrapped as the speed functions take them.
     from tricept_nb.mlp import LMRegressor
     from tricept_nb.rbf import NewRBRegressor
-    from tricept_nb.speed import ScaledModel
+    from tricept_nb.scaled import ScaledModel
     from tricept_nb.trajectory import minmax_scaler
 
     sx, sy = minmax_scaler(X), minmax_scaler(Y)
@@ -222,7 +222,7 @@ def build_cases() -> list[Case]:
                                                   [1e200]]}),
         _case("data.digest_sentence", lambda digest: _m("data").digest_sentence(digest), {"digest": "0" * 64}, {},
               exact={"digest": [None, 3, "abc", b"0" * 64]}),
-        _case("book.rounding_level", lambda spec, floor: _m("book").rounding_level(spec, floor)(1e-3),
+        _case("text.rounding_level", lambda spec, floor: _m("text").rounding_level(spec, floor)(1e-3),
               {"spec": ".3g", "floor": 1e-9}, {"floor": "positive"}, exact={"spec": [None, 3, b".3g"]}),
         _case("kinematics.forward_kinematics",
               lambda q, geometry, passive_leg, initial, tol, max_iter: _m("kinematics").forward_kinematics(
@@ -321,9 +321,9 @@ def build_cases() -> list[Case]:
         _case("speed.closed_form_batch", lambda poses, a, b, d: _m("speed").closed_form_batch(poses, a, b, d),
               {"poses": P, "a": 1.0, "b": 300.0, "d": 0.0},
               {"poses": "poses", "a": "positive", "b": "positive", "d": "real"}),
-        _case("speed.random_workspace_poses", lambda n, seed: _m("speed").random_workspace_poses(n, seed),
+        _case("workspace.random_workspace_poses", lambda n, seed: _m("workspace").random_workspace_poses(n, seed),
               {"n": 10, "seed": 0}, {"n": "count", "seed": "seed"}),
-        _case("speed.ScaledModel", lambda model, x_scaler, y_scaler: _m("speed").ScaledModel(model, x_scaler, y_scaler),
+        _case("scaled.ScaledModel", lambda model, x_scaler, y_scaler: _m("scaled").ScaledModel(model, x_scaler, y_scaler),
               {"model": None, "x_scaler": None, "y_scaler": None}, {}, skip="a plain container"),
         _case("speed.trained_pair", lambda geometry, seed: _m("speed").trained_pair(geometry, seed),
               {"geometry": G, "seed": 0}, {"geometry": "geometry", "seed": "seed"}),
@@ -337,11 +337,11 @@ def build_cases() -> list[Case]:
                "seed": 0},
               {"geometry": "geometry", "n_batch": "count", "n_single": "count", "repeat": "count", "seed": "seed",
                "mlp": "callable", "rbf": "callable"}),
-        _case("speed.mlp_single", lambda scaled: _m("speed").mlp_single(scaled), {"scaled": None},
+        _case("scaled.mlp_single", lambda scaled: _m("scaled").mlp_single(scaled), {"scaled": None},
               {"scaled": "callable"}),
-        _case("speed.rbf_single", lambda scaled: _m("speed").rbf_single(scaled), {"scaled": None},
+        _case("scaled.rbf_single", lambda scaled: _m("scaled").rbf_single(scaled), {"scaled": None},
               {"scaled": "callable"}),
-        _case("bench.best_time", lambda func, repeat: _m("bench").best_time(func, repeat),
+        _case("timing.best_time", lambda func, repeat: _m("timing").best_time(func, repeat),
               {"func": lambda: 1, "repeat": 1}, {"func": "callable", "repeat": "count"}),
         _case("bench.lm_vs_scipy", lambda x, y, epochs, hidden, seed, repeat: _m("bench").lm_vs_scipy(
                   x, y, epochs=epochs, hidden=hidden, seed=seed, repeat=repeat),
@@ -360,9 +360,6 @@ def build_cases() -> list[Case]:
               {"n_points": 3}, {"n_points": "count"}),
         _case("sensitivity.angle_dependence", lambda geometry: _m("sensitivity").angle_dependence(geometry),
               {"geometry": G}, {"geometry": "geometry"}),
-        _case("sensitivity.geometry_sweep", lambda n_points, seeds, n_box: _m("sensitivity").geometry_sweep(
-                  n_points, seeds, n_box),
-              {"n_points": 2, "seeds": (0,), "n_box": 10}, {"n_points": "count", "seeds": "seeds", "n_box": "count"}),
         _case("baselines.baseline_models", lambda seed: _m("baselines").baseline_models(seed), {"seed": 0},
               {"seed": "seed"}),
         _case("baselines.compare_baselines", lambda geometry_preset, seed, n_box, training: _m("baselines").compare_baselines(
@@ -415,6 +412,10 @@ def build_cases() -> list[Case]:
                "mu_inc": "positive", "mu_max": "positive", "max_fail": "count", "validation_fraction": "fraction",
                "normalize": "bool", "random_state": "random_state", "activation": "choice",
                "jacobian_scaling": "choice"}),
+        _case("mlp.DenseLMRegressor", _fit("mlp.DenseLMRegressor"),
+              {"X": X, "y": Y, "hidden_layer_size": 2, "max_epochs": 2, "random_state": 0},
+              {"X": "array2d", "y": "array2d", "hidden_layer_size": "count", "max_epochs": "count0",
+               "random_state": "random_state"}),
         _case("mlp.nguyen_widrow", lambda n_hidden, n_inputs, rng, activation: _m("mlp").nguyen_widrow(
                   n_hidden, n_inputs, rng, activation),
               {"n_hidden": 3, "n_inputs": 2, "rng": np.random.default_rng(0), "activation": "tansig"},
@@ -437,7 +438,15 @@ def build_cases() -> list[Case]:
               {"value": "str"}),
         _case("validation.check_choice", lambda value: _m("validation").check_choice(value, "value", ("fixed",)),
               {"value": "fixed"}, {"value": "choice"}),
-        _case("validation.check_geometry", lambda value: _m("validation").check_geometry(value, "value"),
+        _case("geometry.check_preset", lambda value: _m("geometry").check_preset(value, "value"),
+              {"value": "paper_fit"}, {"value": "choice"}),
+        _case("validation.check_path", lambda value: _m("validation").check_path(value, "value"),
+              {"value": "/tmp/x"}, {"value": "path"}),
+        _case("paths.locked", lambda lock_path: _m("paths").locked(lock_path).__enter__(),
+              {"lock_path": Path("/tmp/tricept_fuzz/x.lock")}, {}, skip="a context manager on a path the package builds"),
+        _case("scaled.check_scaled", lambda scaled: _m("scaled").check_scaled(scaled, "scaled", _m("mlp").LMRegressor),
+              {"scaled": None}, {"scaled": "callable"}),
+        _case("geometry.check_geometry", lambda value: _m("geometry").check_geometry(value, "value"),
               {"value": G}, {"value": "geometry"}),
         _case("validation.check_array", lambda value: _m("validation").check_array(value, "value", ncols=3),
               {"value": P}, {}, exact={"value": [np.zeros((2, 2)), [["0", "0", "500"]], [[True, False, True]],
@@ -457,20 +466,10 @@ def build_cases() -> list[Case]:
         _case("validation.check_estimator_params", lambda value: _m("validation").check_estimator_params(
                   _m("rbf").NewRBRegressor(spread=value), {"spread": "real"}), {"value": 1.0}, {"value": "real"},
               skip="covered through the estimators' cases"),
-        _case("validation.check_results", lambda value: _m("validation").check_results(value, "value"),
+        _case("experiments.check_results", lambda value: _m("experiments").check_results(value, "value"),
               {"value": None}, {"value": "results"}),
-        _case("notebook.check_int", lambda value: _m("notebook").check_int("value", value, 1, 10), {"value": 3},
-              {"value": "count"}, exact={"value": [11]}),
-        _case("notebook.check_float", lambda value: _m("notebook").check_float("value", value, 0, 10, exclusive_minimum=True),
-              {"value": 1.0}, {"value": "positive"}, exact={"value": [11.0]}),
-        _case("notebook.check_choice", lambda value: _m("notebook").check_choice("value", value, ("fixed", "rotating")),
-              {"value": "fixed"}, {"value": "choice"}),
-        _case("notebook.check_int_list", lambda value: _m("notebook").check_int_list("value", value, 0),
-              {"value": [0, 1]}, {"value": "seeds"}),
-        _case("notebook.check_choice_list", lambda value: _m("notebook").check_choice_list("value", value, ("a", "b")),
+        _case("validation.check_choice_sequence", lambda value: _m("validation").check_choice_sequence(value, "value", ("a", "b")),
               {"value": ["a"]}, {"value": "seeds"}),
-        _case("notebook.check_bool", lambda value: _m("notebook").check_bool("value", value),
-              {"value": False}, {"value": "bool"}),
         _case("notebook.declared_parameters", lambda path: _m("notebook").declared_parameters(path),
               {"path": "notebooks/01_kinematics.ipynb"}, {"path": "path"}, exact={"path": ["/nonexistent.ipynb"]},
               limit=30.0),
@@ -644,20 +643,20 @@ def build_cases() -> list[Case]:
                   df, network, seeds, n_jobs=n_jobs, epochs=2, hidden=2),
               {"df": df, "network": "MLP", "seeds": [0], "n_jobs": 1},
               {"df": "df", "network": "choice", "seeds": "seeds"}, exact={"n_jobs": NJOBS}),
-        _case("sweeps.geometry_task", lambda geometry, network, normalized, seed, box: _m("sweeps").geometry_task(
+        _case("sensitivity.geometry_task", lambda geometry, network, normalized, seed, box: _m("sensitivity").geometry_task(
                   geometry, network, normalized, seed, box),
               {"geometry": G, "network": "MLP", "normalized": True, "seed": 0, "box": None},
               {"geometry": "geometry", "network": "choice", "normalized": "bool", "seed": "seed", "box": "poses"},
               allow_none=("box",)),
-        _case("sweeps.geometry_sweep", lambda n_points, seeds, n_box, n_jobs: _m("sweeps").geometry_sweep(
+        _case("sensitivity.geometry_sweep", lambda n_points, seeds, n_box, n_jobs: _m("sensitivity").geometry_sweep(
                   n_points, seeds, n_box, n_jobs=n_jobs),
               {"n_points": 2, "seeds": (0,), "n_box": 10, "n_jobs": 1},
               {"n_points": "count", "seeds": "seeds", "n_box": "count"}, exact={"n_jobs": NJOBS}),
-        _case("book.as_printed", lambda value: _m("book").as_printed(value), {"value": 1.5}, {},
+        _case("text.as_printed", lambda value: _m("text").as_printed(value), {"value": 1.5}, {},
               exact={"value": [None, [1], object(), 1j]}),
-        _case("book.column_format", lambda values: _m("book").column_format(values), {"values": [1.0, 2.0]},
+        _case("text.column_format", lambda values: _m("text").column_format(values), {"values": [1.0, 2.0]},
               {}, exact={"values": [["1", "2"], [True, False], [1j, 2.0], None, "x", np.zeros((2, 2))]}),
-        _case("book.fixed", lambda decimals, sign: _m("book").fixed(decimals, sign=sign), {"decimals": 2, "sign": False},
+        _case("text.fixed", lambda decimals, sign: _m("text").fixed(decimals, sign=sign), {"decimals": 2, "sign": False},
               {"decimals": "count0", "sign": "bool"}),
         _case("book.markdown_table", lambda table, formats: _m("book").markdown_table(table, formats),
               {"table": SWEEP, "formats": None}, {"formats": "results"},
@@ -711,14 +710,17 @@ NO_INPUT = {
     "paper": {"CITATION", "DOI", "N_SAMPLES", "THETA_RANGE", "PSI_RANGE", "C_RANGE", "WORKSPACE", "TABLE1",
               "TABLE2", "TABLE_COLUMNS", "TABLE_ROWS", "GOAL_ERROR", "MLP", "RBF", "ERROR_FRACTIONS"},
     "paths": {"build_dir", "figures_dir", "data_dir"},
-    "rbf": {"RADBAS_HALF", "CANDIDATES", "SELECTIONS", "SOLVERS"},
-    "mlp": {"JACOBIAN_SCALINGS", "MU_FLOOR"},
-    "validation": {"MAX_SAMPLES", "ParameterTypeError", "LM_PARAMS", "NEWRB_PARAMS"},
+    "rbf": {"RADBAS_HALF", "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"},
+    "mlp": {"JACOBIAN_SCALINGS", "MU_FLOOR", "LM_PARAMS", "DENSE_SUMMATIONS"},
+    "validation": {"MAX_SAMPLES", "ParameterTypeError"},
     "speed": set(),
     "verdicts": {"REPRODUCED", "DIFFERS", "WRONG", "NOT_TESTABLE", "VERDICTS"},
     "sweeps": {"BACKENDS"},
     "conditioning": {"CHARACTERISTIC_LENGTH"},
-    "book": {"MISSING", "SYMBOLS"},
+    "book": {"SYMBOLS"},
+    "text": {"MISSING"},
+    "scaled": {"RBF_FOLDED"},
+    "timing": {"MAX_REPEAT"},
     "readme": {"BEGIN", "END"},
     "animation": {"MAX_FRAMES"},
     "notebook": {"ParameterError", "DEFAULT_TIMEOUT_S"},
@@ -734,7 +736,9 @@ FROM_RESULTS = {
     "speed": {"speed_verdict"},
     "conditioning": {"conditioning_finding", "conditioning_verdict"},
     "animation": {"passive_leg_finding"},
-    "book": {"word_list"},
+    "text": {"word_list"},
+    "report": {"equation_rows", "table_rows", "network_ranges", "toolbox_repeats", "rbf_rows", "beyond_rows"},
+    "scaled": {"free_variables", "rbf_rounding_bound"},
     "rounding": {"distribution_table", "paper_side", "side_verdict", "seed_spread", "repeat_pick_summary",
                  "plateau_distribution", "distribution_sentence", "distribution_verdicts", "plateau_holds",
                  "plateau_sentence", "repeat_pick_sentence", "draws_phrase"},
@@ -749,7 +753,7 @@ NO_INPUT.update({
 MODULES = ("geometry", "kinematics", "trajectory", "data", "reconstruction", "forward", "sensitivity",
            "baselines", "speed", "bench", "symbolic", "widgets", "notebook", "cache", "provenance",
            "experiments", "figures", "report", "paper", "paths", "rbf", "mlp", "validation", "verdicts",
-           "sweeps", "book", "readme", "conditioning", "animation", "rounding")
+           "sweeps", "book", "readme", "conditioning", "animation", "rounding", "text", "scaled", "workspace", "timing")
 
 
 def classify(case: Case, param: str, value) -> tuple[str, str]:

@@ -6,7 +6,7 @@ from sklearn.base import clone
 from sklearn.exceptions import NotFittedError
 from sklearn.utils.estimator_checks import parametrize_with_checks
 
-from tricept_nb.mlp import MU_FLOOR, LMRegressor, nguyen_widrow
+from tricept_nb.mlp import DENSE_SUMMATIONS, MU_FLOOR, DenseLMRegressor, LMRegressor, nguyen_widrow
 from tricept_nb.rbf import NewRBRegressor
 
 
@@ -117,7 +117,7 @@ def test_follows_an_independent_trainlm(scaling):
     x, y = _small_problem()
     kwargs = dict(hidden_layer_size=4, normalize=False, validation_fraction=0.0, random_state=3,
                   jacobian_scaling=scaling)
-    w0 = LMRegressor(max_epochs=0, **kwargs).fit(x, y)._w
+    w0 = LMRegressor(max_epochs=0, **kwargs).fit(x, y).weights_
     m = LMRegressor(max_epochs=40, **kwargs).fit(x, y)
     ref = trainlm_reference(x, y, w0, 4, epochs=40, scaling=scaling)
     assert_allclose(m.loss_curve_, ref["perf"], rtol=1e-7)
@@ -143,8 +143,8 @@ def test_structured_normal_equations_equal_the_dense_jacobian():
     x, y = _small_problem()
     m = LMRegressor(hidden_layer_size=4, max_epochs=0, random_state=2).fit(x, y)
     xt = np.hstack([x, np.ones((len(x), 1))])
-    err, jj, je = m._normal_equations(m._w, xt, y, m._layout(3))
-    err_d, jac = m._errors_and_jacobian(m._w, x, y)
+    err, jj, je = m._normal_equations(m.weights_, xt, y, m._layout(3))
+    err_d, jac = m.errors_and_jacobian(m.weights_, x, y)
     assert_allclose(err, err_d)
     assert_allclose(jj, jac.T @ jac, rtol=1e-12, atol=1e-12 * np.abs(jj).max())
     assert_allclose(je, jac.T @ err_d.ravel(), rtol=1e-12, atol=1e-12 * np.abs(je).max())
@@ -212,14 +212,14 @@ def test_dense_summation_orders_are_the_same_normal_equations():
     from tricept_nb import bench
 
     x, y = _small_problem()
-    m = bench._DenseLM(hidden_layer_size=4, max_epochs=0, random_state=2).fit(x, y)
+    m = DenseLMRegressor(hidden_layer_size=4, max_epochs=0, random_state=2).fit(x, y)
     xt = np.hstack([x, np.ones((len(x), 1))])
-    _, jj, je = m._system(m._w, xt, y, m._layout(3))
-    for order in bench._ORDERS:
+    _, jj, je = m._system(m.weights_, xt, y, m._layout(3))
+    for order in DENSE_SUMMATIONS:
         m.summation = order
-        _, jj_o, je_o = m._system(m._w, xt, y, m._layout(3))
+        _, jj_o, je_o = m._system(m.weights_, xt, y, m._layout(3))
         assert_allclose(jj_o, jj, rtol=1e-12, atol=1e-13 * np.abs(jj).max())
         assert_allclose(je_o, je, rtol=1e-12, atol=1e-13 * np.abs(je).max())
     r = bench.lm_vs_dense(x, y, epochs=30, hidden=4, repeat=1)
-    assert set(r["dense_spread_by"]) == set(bench._ORDERS)
+    assert set(r["dense_spread_by"]) == set(DENSE_SUMMATIONS)
     assert r["dense_spread"] == max(r["dense_spread_by"].values()) < 1e-6

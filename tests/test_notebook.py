@@ -3,13 +3,7 @@ import json
 import nbformat
 import pytest
 
-from tricept_nb.notebook import (
-    check_choice,
-    check_float,
-    check_int,
-    declared_parameters,
-    run_notebook,
-)
+from tricept_nb.notebook import declared_parameters, run_notebook
 from tricept_nb.run import main
 
 
@@ -40,26 +34,6 @@ def test_cli_reports_unknown_parameter(tiny_notebook, tmp_path, capsys):
     assert "unknown parameter(s) ['sead']" in capsys.readouterr().err
 
 
-def test_checks():
-    assert check_choice("preset", "a", ("a", "b")) == "a"
-    with pytest.raises(ValueError, match=r"parameter preset='c' is not allowed; choose one of \('a', 'b'\)"):
-        check_choice("preset", "c", ("a", "b"))
-    assert check_int("n", 3.0, 1) == 3
-    with pytest.raises(ValueError, match=r"parameter n=0 is outside the allowed range \[1, None\]"):
-        check_int("n", 0, 1)
-    with pytest.raises(ValueError, match="parameter n=2.5 must be an integer"):
-        check_int("n", 2.5)
-    with pytest.raises(ValueError, match="parameter n=True must be an integer"):
-        check_int("n", True)
-    assert check_float("s", 2, 0, exclusive_minimum=True) == 2.0
-    with pytest.raises(ValueError, match=r"parameter s=0.0 is outside the allowed range \(0, None\]"):
-        check_float("s", 0.0, 0, exclusive_minimum=True)
-    with pytest.raises(ValueError, match="must be a number"):
-        check_float("s", "x")
-    with pytest.raises(ValueError, match="outside the allowed range"):
-        check_float("s", float("nan"))
-
-
 def test_chapter_notebook_stops_on_a_bad_value(tmp_path):
     from pathlib import Path
 
@@ -82,39 +56,34 @@ def test_chapter_1_runs_at_the_smallest_n_check(tmp_path, monkeypatch):
         "for tilts below" in (tmp_path / "out.ipynb").read_text()
 
 
-def test_list_checks():
-    from tricept_nb.notebook import check_choice_list, check_int_list
-
-    assert check_int_list("seeds", (0, 2.0), 0) == [0, 2]
-    with pytest.raises(ValueError, match=r"parameter seeds=\[\] must be a non-empty list"):
-        check_int_list("seeds", [], 0)
-    with pytest.raises(ValueError, match="parameter seeds=-1 is outside"):
-        check_int_list("seeds", [1, -1], 0)
-    assert check_choice_list("g", ["a"], ("a", "b")) == ["a"]
-    with pytest.raises(ValueError, match="parameter g='c' is not allowed"):
-        check_choice_list("g", ["a", "c"], ("a", "b"))
-    with pytest.raises(ValueError, match="must be a non-empty list drawn from"):
-        check_choice_list("g", "a", ("a", "b"))
-
-
-def test_checks_return_the_validated_value():
+def test_chapters_check_parameters_with_the_package_checks():
     import numpy as np
 
-    from tricept_nb.notebook import ParameterError, check_bool
+    from tricept_nb.validation import check_bool, check_choice, check_choice_sequence, check_int, check_int_sequence
 
-    seed = check_int("seed", 0.0, 0)
-    assert seed == 0 and type(seed) is int
-    assert type(check_int("seed", np.int64(3), 0)) is int
-    assert check_float("s", np.float32(2.0), 0) == 2.0 and type(check_float("s", 2, 0)) is float
-    assert check_bool("interactive", False) is False and check_bool("interactive", np.bool_(True)) is True
+    # One set of checks, value first: what the chapters call in the cell after their parameters.
+    assert check_int_sequence((0, 2), "seeds", minimum=0) == (0, 2)
+    with pytest.raises(ValueError, match=r"seeds\[1\]=-1 is outside the allowed range \[0, inf\)"):
+        check_int_sequence([1, -1], "seeds", minimum=0)
+    with pytest.raises(TypeError, match=r"seeds\[1\]=2.0 must be an integer, not float"):
+        check_int_sequence([0, 2.0], "seeds", minimum=0)
+    assert check_choice_sequence(["a"], "g", ("a", "b")) == ("a",)
+    with pytest.raises(ValueError, match=r"g\[1\]='c' is not allowed"):
+        check_choice_sequence(["a", "c"], "g", ("a", "b"))
+    with pytest.raises(ValueError, match="must be a non-empty list drawn from"):
+        check_choice_sequence("a", "g", ("a", "b"))
+    with pytest.raises(ValueError, match="must be a non-empty list drawn from"):
+        check_choice_sequence([], "g", ("a", "b"))
+    assert type(check_int(np.int64(3), "seed", minimum=0)) is int
+    assert check_bool(np.bool_(True), "interactive") is True
     for bad in (1, 0, "yes", None):
-        with pytest.raises(ParameterError, match="parameter interactive=.* must be True or False"):
-            check_bool("interactive", bad)
-    with pytest.raises(ParameterError, match="not allowed"):
-        check_choice("interactive", 1, (True, False))  # 1 == True, but is no bool
-    for bad in (float("nan"), float("inf"), "3", 1e300):
-        with pytest.raises(ParameterError, match="parameter seed="):
-            check_int("seed", bad, 0, 10)
+        with pytest.raises(TypeError, match="interactive=.* must be True or False"):
+            check_bool(bad, "interactive")
+    with pytest.raises(ValueError, match="not allowed"):
+        check_choice(1, "interactive", (True, False))  # 1 == True, but is no bool
+    for bad in (float("nan"), float("inf"), "3", 1e300, 3.0):
+        with pytest.raises(TypeError, match="seed="):
+            check_int(bad, "seed", minimum=0, maximum=10)
 
 
 @pytest.fixture
@@ -123,8 +92,8 @@ def checking_notebook(tmp_path):
     cell = nbformat.v4.new_code_cell("seed = 0\nnap = 0")
     cell.metadata["tags"] = ["parameters"]
     nb.cells = [cell,
-                nbformat.v4.new_code_cell("from tricept_nb.notebook import check_int\n"
-                                          "seed = check_int('seed', seed, 0, 10)"),
+                nbformat.v4.new_code_cell("from tricept_nb.validation import check_int\n"
+                                          "seed = check_int(seed, 'seed', minimum=0, maximum=10)"),
                 nbformat.v4.new_code_cell("import time\ntime.sleep(nap)\nprint(seed + 1)")]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     path = tmp_path / "checking.ipynb"
@@ -136,7 +105,7 @@ def test_cli_reports_a_failed_check_in_one_line(checking_notebook, tmp_path, cap
     assert main([str(checking_notebook), str(tmp_path / "o.ipynb"), "-p", "seed", "-1"]) == 2
     err = capsys.readouterr().err
     assert err.strip().count("\n") == 0
-    assert "parameter seed=-1 is outside the allowed range [0, 10]" in err
+    assert "seed=-1 is outside the allowed range [0, 10]" in err
 
 
 def test_cli_stops_a_cell_that_runs_too_long(checking_notebook, tmp_path, capsys):

@@ -2,6 +2,7 @@ import pandas as pd
 import pytest
 
 from tricept_nb import report
+from tricept_nb.text import as_printed
 
 
 def test_to_markdown_escapes_pipes():
@@ -10,7 +11,7 @@ def test_to_markdown_escapes_pipes():
 
 
 def test_equation_rows_cover_every_equation_with_verdicts():
-    rows = report._equation_rows()
+    rows = report.equation_rows()
     items = {r["item"] for r in rows}
     assert {f"Eq. ({k})" for k in range(1, 13)} <= items
     wrong = {r["item"] for r in rows if r["verdict"] == report.WRONG}
@@ -22,7 +23,7 @@ def test_table_rows_cover_all_cells():
     from tricept_nb import TriceptGeometry
     from tricept_nb.data import make_dataset
 
-    rows = report._table_rows(make_dataset(TriceptGeometry.paper_fit()))
+    rows = report.table_rows(make_dataset(TriceptGeometry.paper_fit()))
     assert len(rows) == 2 * 6 * 5
     verdict = {r["item"]: r["verdict"] for r in rows}
     assert verdict["Table 1, q2 max"] == report.WRONG
@@ -52,13 +53,13 @@ def test_verdicts_come_from_one_vocabulary():
     assert verdicts.claim_verdict(False) == verdicts.DIFFERS
     with pytest.raises(ValueError, match="verdict='holds'"):
         verdicts.check_verdict("holds")
-    rows = report._equation_rows() + report._table_rows(make_dataset(TriceptGeometry.paper_fit()))
+    rows = report.equation_rows() + report.table_rows(make_dataset(TriceptGeometry.paper_fit()))
     assert {r["verdict"] for r in rows} <= set(verdicts.VERDICTS)
 
 
 def test_report_rows_render_with_badges_links_and_printed_values():
-    table = pd.DataFrame([{"item": "Eq. (10)", "paper": report._g(6649422.0), "companion": "x", "verdict": "differs"},
-                          {"item": "Table 1, q1 min", "paper": report._g(470.2868), "companion": "y",
+    table = pd.DataFrame([{"item": "Eq. (10)", "paper": as_printed(6649422.0), "companion": "x", "verdict": "differs"},
+                          {"item": "Table 1, q1 min", "paper": as_printed(470.2868), "companion": "y",
                            "verdict": "reproduced"}])
     md = report.to_markdown(table)
     assert "[Eq. (10)](01_kinematics.ipynb#the-leg-lengths-eqs-1012)" in md
@@ -70,7 +71,7 @@ def test_report_rows_render_with_badges_links_and_printed_values():
 
 
 def test_every_report_row_links_to_a_chapter():
-    rows = report._equation_rows()
+    rows = report.equation_rows()
     assert all(report.section_of(r["item"]) for r in rows), [r["item"] for r in rows if not report.section_of(r["item"])]
 
 
@@ -80,7 +81,7 @@ def test_beyond_the_paper_rows_name_their_chapters():
     kappa = pd.DataFrame({"κ": [5.0, 9.8]})
     res = {"learning": {"paper_fit": curves},
            "conditioning": {"paper_fit": {"per_pose": kappa, "correlations": {"MLP pose error [mm]": 0.5}}}}
-    rows = {r["item"]: r for r in report._beyond_rows(res)}
+    rows = {r["item"]: r for r in report.beyond_rows(res)}
     learning = rows["'proper accuracy', what it would take (chapter 12)"]
     # newrb's 7.8 µm is within a factor 5 of 10 µm: the side is rounding's (learning.RBF_MARGIN).
     assert ("paper_fit, 10 µm: RBF at the line (its best 7.8 µm, 200 on 500 poses; within a factor 5, rounding "
@@ -113,7 +114,7 @@ def _study(factor_toolbox: float, flat: int):
 
 
 def test_rbf_rows_state_the_distribution_and_its_verdict():
-    rows = {r["item"]: r for r in report._rbf_rows(_study(5.0, 20))}
+    rows = {r["item"]: r for r in report.rbf_rows(_study(5.0, 20))}
     real = rows["RBF MSE, real data, 14 neurons"]
     assert real["verdict"] == report.DIFFERS and "20 runs (2 seeds × 10 row orders)" in real["companion"]
     assert "lies below that band, below 20 of the 20 runs" in real["companion"]
@@ -121,9 +122,9 @@ def test_rbf_rows_state_the_distribution_and_its_verdict():
     assert rows["RBF MSE, normalized data, 20 neurons"]["verdict"] == report.DIFFERS
     plateau = rows["RBF plateau, Section 4.3"]
     assert plateau["verdict"] == report.REPRODUCED and "flat (less than 10% lower) in 20 of them" in plateau["companion"]
-    rows = {r["item"]: r for r in report._rbf_rows(_study(1.0, 18))}
+    rows = {r["item"]: r for r in report.rbf_rows(_study(1.0, 18))}
     real = rows["RBF MSE, real data, 14 neurons"]
     assert real["verdict"] == report.REPRODUCED and "lies inside that band" in real["companion"]
     plateau = rows["RBF plateau, Section 4.3"]
     assert plateau["verdict"] == report.DIFFERS and "in 18 of them, under 95 %" in plateau["companion"]
-    assert report._toolbox_repeats({"rounding": _study(1.0, 0)}) == (0, 3)
+    assert report.toolbox_repeats({"rounding": _study(1.0, 0)}) == (0, 3)

@@ -2,7 +2,7 @@ import numpy as np
 import pandas as pd
 from numpy.testing import assert_allclose
 
-from tricept_nb import TriceptGeometry, inverse_kinematics, speed
+from tricept_nb import TriceptGeometry, inverse_kinematics, scaled, speed, workspace
 
 
 def test_closed_form_single_matches_vectorized(random_poses, geometry):
@@ -19,24 +19,24 @@ def test_closed_form_batch_matches(random_poses, geometry):
 
 def test_fast_network_paths_match_predict():
     mlp, rbf = speed.trained_pair(TriceptGeometry.paper_fit())
-    poses = speed.random_workspace_poses(20, seed=3)
-    f_mlp, f_rbf = speed.mlp_single(mlp), speed.rbf_single(rbf)
+    poses = workspace.random_workspace_poses(20, seed=3)
+    f_mlp, f_rbf = scaled.mlp_single(mlp), scaled.rbf_single(rbf)
     assert_allclose([f_mlp(p) for p in poses], mlp.predict(poses), rtol=1e-10, atol=1e-9)
     # The RBF's weights cancel: two summation orders agree only to the rounding bound.
-    bound = speed._rbf_rounding_bound(speed._free_variables(f_rbf, speed.RBF_FOLDED), poses)
+    bound = scaled.rbf_rounding_bound(scaled.free_variables(f_rbf, scaled.RBF_FOLDED), poses)
     assert np.all(np.abs(np.array([f_rbf(p) for p in poses]) - rbf.predict(poses)) <= bound + 1e-9)
 
 
-def test_rbf_rounding_bound_holds_and_is_not_vacuous():
+def testrbf_rounding_bound_holds_and_is_not_vacuous():
     # Against the output summed exactly (math.fsum of the same products): within half the
     # bound (one summation order's share); and the bound is within a few hundred ulps of Σ|terms|.
     import math
 
     _, rbf = speed.trained_pair(TriceptGeometry.preset("machine_size"))
-    f_rbf = speed.rbf_single(rbf)
-    cells = dict(zip(speed.RBF_FOLDED, speed._free_variables(f_rbf, speed.RBF_FOLDED), strict=True))
-    poses = speed.random_workspace_poses(50, seed=4)
-    bound = speed._rbf_rounding_bound(tuple(cells.values()), poses)
+    f_rbf = scaled.rbf_single(rbf)
+    cells = dict(zip(scaled.RBF_FOLDED, scaled.free_variables(f_rbf, scaled.RBF_FOLDED), strict=True))
+    poses = workspace.random_workspace_poses(50, seed=4)
+    bound = scaled.rbf_rounding_bound(tuple(cells.values()), poses)
     for pose, b in zip(poses, bound, strict=True):
         act = np.exp(-((cells["centres"] - pose) ** 2) @ cells["weight"])
         exact = [math.fsum([*(act * cells["coef"][:, k]), cells["bias"][k]]) for k in range(3)]
@@ -59,7 +59,7 @@ def test_speed_table_shape_and_errors():
 
 
 def test_random_workspace_poses_in_box():
-    x = speed.random_workspace_poses(1000, seed=1)
+    x = workspace.random_workspace_poses(1000, seed=1)
     assert x.shape == (1000, 3)
     assert np.abs(x[:, :2]).max() <= 0.5027 and 426 <= x[:, 2].min() and x[:, 2].max() <= 634
 

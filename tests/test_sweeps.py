@@ -7,9 +7,9 @@ import pytest
 from tricept_nb import TriceptGeometry
 from tricept_nb.data import make_dataset
 from tricept_nb.experiments import run_seeds
-from tricept_nb.sensitivity import geometry_sweep as serial_geometry_sweep
-from tricept_nb.speed import random_workspace_poses
-from tricept_nb.sweeps import check_n_jobs, geometry_sweep, geometry_task, run_sweep, seed_runs
+from tricept_nb.sensitivity import geometry_sweep, geometry_task
+from tricept_nb.sweeps import check_n_jobs, run_sweep, seed_runs
+from tricept_nb.workspace import random_workspace_poses
 
 SMALL = {"epochs": 15}  # a short LM run: the identity, not the accuracy, is under test
 
@@ -34,10 +34,12 @@ def test_seed_runs_bit_identical_serial_and_two_processes(df):
     _same_runs(seed_runs(df, "MLP", [0, 1], n_jobs=2, backend="loky", **SMALL), reference)
 
 
-def test_geometry_sweep_matches_chapter_7_value_for_value():
+def test_geometry_sweep_on_two_workers_matches_the_serial_run_value_for_value():
     args = (2, (0,), 100)
-    pd.testing.assert_frame_equal(geometry_sweep(*args, n_jobs=2, backend="threading"),
-                                  serial_geometry_sweep(*args), check_exact=True)
+    parallel = geometry_sweep(*args, n_jobs=2, backend="threading")
+    pd.testing.assert_frame_equal(parallel, geometry_sweep(*args), check_exact=True)
+    # The frame is chapter 7's: one row per geometry, its MSEs and box errors filled in.
+    assert len(parallel) == 2 and parallel.notna().all().all()
 
 
 def test_sweep_on_a_dask_local_cluster_equals_the_serial_run(df):

@@ -8,15 +8,8 @@ import pytest
 from numpy.testing import assert_allclose
 
 from tricept_nb import TriceptGeometry, data, forward_kinematics, inverse_kinematics, trajectory
-from tricept_nb.validation import (
-    MAX_SAMPLES,
-    ParameterTypeError,
-    check_array,
-    check_count,
-    check_geometry,
-    check_int,
-    check_real,
-)
+from tricept_nb.geometry import check_geometry
+from tricept_nb.validation import MAX_SAMPLES, ParameterTypeError, check_array, check_count, check_int, check_real
 
 G = TriceptGeometry.machine_size()
 POSES = np.array([[0.1, -0.2, 500.0], [-0.3, 0.25, 600.0]])
@@ -129,15 +122,15 @@ def test_statistics_tables_read_dataframes_by_column_name():
 
 
 def test_speed_table_at_the_smallest_batch_chapter_6_allows():
-    from tricept_nb import speed
+    from tricept_nb import scaled, speed
     from tricept_nb.mlp import LMRegressor
     from tricept_nb.rbf import NewRBRegressor
 
     x = np.random.default_rng(1).uniform(0, 1, (30, 3))
     sx, sy = trajectory.minmax_scaler(x), trajectory.minmax_scaler(x**2)
     xs, ys = sx.transform(x), sy.transform(x**2)
-    mlp = speed.ScaledModel(LMRegressor(hidden_layer_size=2, max_epochs=2, random_state=0).fit(xs, ys), sx, sy)
-    rbf = speed.ScaledModel(NewRBRegressor(max_neurons=2).fit(xs, ys), sx, sy)
+    mlp = scaled.ScaledModel(LMRegressor(hidden_layer_size=2, max_epochs=2, random_state=0).fit(xs, ys), sx, sy)
+    rbf = scaled.ScaledModel(NewRBRegressor(max_neurons=2).fit(xs, ys), sx, sy)
     table = speed.speed_table(G, mlp, rbf, n_batch=1000, n_single=1000, repeat=1)
     assert len(table) == 4
     with pytest.raises(ValueError, match=r"n_single=2000 is outside the allowed range \[1, 1000\]"):

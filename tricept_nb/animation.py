@@ -14,10 +14,10 @@ import numpy as np
 from matplotlib.animation import FuncAnimation
 
 from .figures import COLUMN_WIDTH, mechanism_points
-from .geometry import PASSIVE_LEG_MODELS, TriceptGeometry
+from .geometry import PASSIVE_LEG_MODELS, TriceptGeometry, check_geometry
 from .kinematics import check_poses, inverse_kinematics
 from .paths import figures_dir
-from .validation import check_choice, check_count, check_geometry
+from .validation import check_choice, check_count
 
 __all__ = ["mechanism_animation", "animation_html", "motion_html", "save_animation", "save_html", "offline_player",
            "MAX_FRAMES", "passive_leg_finding"]

@@ -19,13 +19,13 @@ from threadpoolctl import threadpool_limits
 from ._base import check_fit_data, check_predict_data
 from .data import make_dataset
 from .experiments import make_split
-from .geometry import PRESETS, TriceptGeometry
+from .geometry import check_preset
 from .kinematics import inverse_kinematics
 from .mlp import LMRegressor
 from .paper import N_SAMPLES
 from .rbf import NewRBRegressor
-from .speed import random_workspace_poses
 from .validation import check_choice, check_count, check_int, check_real, check_seed
+from .workspace import random_workspace_poses
 
 __all__ = ["RBFInterpolatorRegressor", "baseline_models", "compare_baselines", "PAPER_NETWORKS", "trajectory_findings",
            "box_verdict"]
@@ -103,7 +103,7 @@ def compare_baselines(geometry_preset: str, seed: int = 0, n_box: int = 20000,
     """
     if not isinstance(training, str) or training not in ("trajectory", "box"):
         raise ValueError(f"training={training!r} must be 'trajectory' or 'box'")
-    geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+    geometry = check_preset(geometry_preset)
     seed = check_seed(seed)
     n_box = check_count(n_box, "n_box")
     poses = random_workspace_poses(N_SAMPLES, seed + 1000) if training == "box" else None
@@ -149,7 +149,7 @@ def trajectory_findings(tables: dict, geometries) -> str:
         :func:`compare_baselines` per ``(geometry, training)``; the ``"trajectory"`` ones are read.
     geometries : sequence of str
     """
-    from .book import word_list
+    from .text import word_list
 
     lines, poly_wins, plate_wins = [], [], []
     for g in geometries:
@@ -187,7 +187,7 @@ def box_verdict(tables: dict, geometries) -> str:
 
     Parameters are those of :func:`trajectory_findings`; the ``"box"`` tables are read.
     """
-    from .book import word_list
+    from .text import word_list
     from .verdicts import claim_verdict
 
     lines, nets_best = [], []

@@ -7,29 +7,16 @@ thread (tiny matrices run faster that way on two cores).
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from .mlp import LMRegressor
+from .mlp import DENSE_SUMMATIONS, DenseLMRegressor, LMRegressor
 from .rbf import NewRBRegressor
-from .validation import ParameterTypeError, check_array, check_count, check_int, check_real
+from .timing import MAX_REPEAT as _MAX_REPEAT
+from .timing import best_time
+from .validation import check_array, check_int, check_real
 
-__all__ = ["best_time", "lm_vs_scipy", "lm_vs_dense", "newrb_vs_plain"]
-
-
-def best_time(func, repeat: int = 3) -> tuple[float, object]:
-    """Best wall time of ``func()`` over ``repeat`` runs [s], and its last result."""
-    if not callable(func):
-        raise ParameterTypeError(f"func={func!r} must be callable")
-    repeat = check_count(repeat, "repeat", maximum=_MAX_REPEAT)
-    best, out = np.inf, None
-    for _ in range(repeat):
-        start = time.perf_counter()
-        out = func()
-        best = min(best, time.perf_counter() - start)
-    return best, out
+__all__ = ["lm_vs_scipy", "lm_vs_dense", "newrb_vs_plain"]
 
 
 def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int = 5, seed: int = 0,
@@ -51,14 +38,14 @@ def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     t_ours, model = best_time(ours, repeat)
     start = LMRegressor(hidden_layer_size=hidden, max_epochs=0, validation_fraction=0.0,
                         random_state=seed).fit(x, y)
-    xn = (x - start._x_min) * start._x_scale - 1.0
-    tn = (y - start._y_min) * start._y_scale - 1.0
+    xn = (x - start.x_min_) * start.x_scale_ - 1.0
+    tn = (y - start.y_min_) * start.y_scale_ - 1.0
 
     def scipy_lm():
         with threadpool_limits(limits=1, user_api="blas"):
             return least_squares(
-                lambda w: start._errors_and_jacobian(w, xn, tn, False)[0].ravel(),
-                start._w.copy(), jac=lambda w: start._errors_and_jacobian(w, xn, tn)[1].copy(),
+                lambda w: start.errors_and_jacobian(w, xn, tn, False)[0].ravel(),
+                start.weights_.copy(), jac=lambda w: start.errors_and_jacobian(w, xn, tn)[1].copy(),
                 method="lm", max_nfev=epochs, xtol=1e-15, ftol=1e-15, gtol=1e-15,
             )
 
@@ -70,7 +57,6 @@ def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     }
 
 
-_MAX_REPEAT = 1000
 
 
 def _check_xy(x, y, **counts) -> tuple[np.ndarray, np.ndarray]:
@@ -82,32 +68,6 @@ def _check_xy(x, y, **counts) -> tuple[np.ndarray, np.ndarray]:
     for name, (value, low, high) in counts.items():
         check_int(value, name, minimum=low, maximum=high)
     return x, y
-
-
-class _DenseLM(LMRegressor):
-    # The same estimator forming the dense (n·s) × n_par Jacobian and JᵀJ by a matrix product.
-    _dense_jacobian = True
-    #: The order of the sums over the Jacobian's rows: "blas" (one matrix product), "reversed"
-    #: (the rows in reverse), "halves" (two products added), "einsum" (numpy's own loops).
-    summation = "blas"
-
-    def _system(self, w, xt, tt, layout, forward=None):
-        if self.summation == "blas":
-            return super()._system(w, xt, tt, layout, forward)
-        err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt, forward=forward)
-        e = err.ravel()
-        if self.summation == "reversed":
-            jac, e = jac[::-1], e[::-1]
-        elif self.summation == "halves":
-            k = len(jac) // 2
-            return err, jac[:k].T @ jac[:k] + jac[k:].T @ jac[k:], jac[:k].T @ e[:k] + jac[k:].T @ e[k:]
-        elif self.summation == "einsum":
-            return err, np.einsum("ni,nj->ij", jac, jac), np.einsum("ni,n->i", jac, e)
-        return err, jac.T @ jac, jac.T @ e
-
-
-#: The other summation orders of the dense form, for its own rounding spread.
-_ORDERS = ("reversed", "halves", "einsum")
 
 
 def _curve_diff(a: np.ndarray, b: np.ndarray) -> float:
@@ -131,11 +91,11 @@ def lm_vs_dense(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     kwargs = dict(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed,
                   jacobian_scaling=jacobian_scaling)
     t_ours, ours = best_time(lambda: LMRegressor(**kwargs).fit(x, y), repeat)
-    t_dense, dense = best_time(lambda: _DenseLM(**kwargs).fit(x, y), repeat)
+    t_dense, dense = best_time(lambda: DenseLMRegressor(**kwargs).fit(x, y), repeat)
     n = min(len(ours.loss_curve_), len(dense.loss_curve_))
     spread = {}
-    for order in _ORDERS:
-        other = _DenseLM(**kwargs)
+    for order in DENSE_SUMMATIONS:
+        other = DenseLMRegressor(**kwargs)
         other.summation = order
         spread[order] = _curve_diff(other.fit(x, y).loss_curve_, dense.loss_curve_)
     return {

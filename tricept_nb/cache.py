@@ -28,7 +28,6 @@ What the cache guarantees:
 
 from __future__ import annotations
 
-import fcntl
 import hashlib
 import importlib.machinery
 import importlib.metadata
@@ -42,12 +41,11 @@ import tempfile
 import time
 import types
 import warnings
-from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
-from .paths import build_dir
+from .paths import build_dir, locked
 
 __all__ = ["cached", "code_fingerprint", "cache_key", "library_versions", "numeric_environment", "prune",
            "CacheWarning"]
@@ -267,16 +265,6 @@ def _folder() -> Path:
     return folder
 
 
-@contextmanager
-def _locked(path: Path):
-    with open(path, "a+b") as fh:
-        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
-
-
 _MISSING = object()
 
 
@@ -369,7 +357,7 @@ def cached(func, /, *args, **kwargs):
     value = _load(path)
     if value is not _MISSING:
         return value
-    with _locked(path.with_suffix(".lock")):
+    with locked(path.with_suffix(".lock")):
         value = _load(path)  # another process may have computed it while we waited
         if value is not _MISSING:
             return value

@@ -26,21 +26,14 @@ try:
 except ImportError as err:  # pragma: no cover - numba is an optional extra of the library
     raise ImportError("tricept_nb.compiled needs numba: pip install 'tricept_nb[compiled]'") from err
 
-from .bench import best_time
-from .book import word_list
-from .geometry import PRESETS, TriceptGeometry
+from .geometry import TriceptGeometry, check_geometry, check_preset
 from .kinematics import inverse_kinematics
-from .speed import (
-    RBF_FOLDED,
-    ScaledModel,
-    _free_variables,
-    _rbf_rounding_bound,
-    mlp_single,
-    random_workspace_poses,
-    rbf_single,
-    trained_pair,
-)
-from .validation import check_choice, check_count, check_geometry, check_seed
+from .scaled import RBF_FOLDED, ScaledModel, free_variables, mlp_single, rbf_rounding_bound, rbf_single
+from .speed import trained_pair
+from .text import word_list
+from .timing import best_time
+from .validation import check_count, check_seed
+from .workspace import random_workspace_poses
 
 __all__ = ["compiled_closed_form", "compiled_mlp", "compiled_rbf", "compiled_speed_table", "compiled_speed_report",
            "compiled_beside_python", "compiled_verdict"]
@@ -128,8 +121,8 @@ def _kernels(kind: str, subject) -> tuple:
         g = check_geometry(subject, "geometry")
         return _closed_form_pose, _closed_form_many, (g.a, g.b, g.d)
     if kind == "MLP":
-        return _mlp_pose, _mlp_many, _free_variables(mlp_single(subject), ("w1", "b1", "w2", "b2"))
-    return _rbf_one, _rbf_many, _free_variables(rbf_single(subject), RBF_FOLDED)
+        return _mlp_pose, _mlp_many, free_variables(mlp_single(subject), ("w1", "b1", "w2", "b2"))
+    return _rbf_one, _rbf_many, free_variables(rbf_single(subject), RBF_FOLDED)
 
 
 def _batch_function(kind: str, subject):
@@ -215,8 +208,8 @@ def compiled_speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: Scale
         one(poses[0], *args, out)
         many(poses, *args, pred)  # compiles (or loads) both kernels before timing
         n_ref = len(reference[:100])
-        # How far two summation orders of the same network may differ (speed._rbf_rounding_bound).
-        atol = 1e-6 + (_rbf_rounding_bound(args, poses[:n_ref]) if kind == "RBF" else 0.0)
+        # How far two summation orders of the same network may differ (speed.rbf_rounding_bound).
+        atol = 1e-6 + (rbf_rounding_bound(args, poses[:n_ref]) if kind == "RBF" else 0.0)
         if not (np.allclose(out, pred[0], rtol=1e-12, atol=1e-9)
                 and np.all(np.abs(pred[:n_ref] - reference[:100]) <= atol + 1e-9 * np.abs(reference[:100]))):
             raise RuntimeError(f"the compiled {name} disagrees with its Python form")
@@ -236,7 +229,7 @@ def compiled_speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: Scale
 def compiled_speed_report(geometry_preset: str, n_batch: int = 10**6, seed: int = 0) -> pd.DataFrame:
     """:func:`compiled_speed_table` for a preset, with the networks of
     :func:`tricept_nb.speed.trained_pair` (chapter 6's)."""
-    geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+    geometry = check_preset(geometry_preset)
     n_batch = check_count(n_batch, "n_batch")
     seed = check_seed(seed)
     mlp, rbf = trained_pair(geometry, seed)

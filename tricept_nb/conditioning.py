@@ -20,20 +20,19 @@ import numpy as np
 import pandas as pd
 from scipy.stats import spearmanr
 
-from .geometry import PRESETS, TriceptGeometry, check_passive_leg
+from .geometry import PRESETS, TriceptGeometry, check_geometry, check_passive_leg, check_preset
 from .kinematics import check_poses, inverse_kinematics, jacobian
 from .paper import WORKSPACE
-from .speed import random_workspace_poses, trained_pair
+from .speed import trained_pair
 from .validation import (
     check_array,
-    check_choice,
     check_count,
     check_dataframe,
-    check_geometry,
     check_real,
     check_real_sequence,
     check_seed,
 )
+from .workspace import random_workspace_poses
 
 __all__ = ["CHARACTERISTIC_LENGTH", "homogeneous_jacobian", "condition_numbers", "condition_slices",
            "conditioning_summary", "surrogate_pose_errors", "error_bins", "error_correlations",
@@ -249,7 +248,7 @@ def conditioning_study(geometry_preset: str, n_box: int = 20000, n_grid: int = 6
         the paper's MLP and RBF, trained on normalized trajectory data with split ``seed``, over
         ``n_box`` random poses of the box), ``bins`` (:func:`error_bins`) and ``correlations``.
     """
-    geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+    geometry = check_preset(geometry_preset)
     n_box = check_count(n_box, "n_box", minimum=10)
     # Checked before the networks are trained (condition_slices checks it again): a bad n_grid
     # is refused at once, not after a minute of training.

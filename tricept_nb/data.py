@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .geometry import TriceptGeometry, check_passive_leg
+from .geometry import TriceptGeometry, check_geometry, check_passive_leg
 from .kinematics import check_poses, inverse_kinematics
 from .paper import N_SAMPLES
 from .trajectory import paper_trajectory
@@ -22,7 +22,7 @@ from .validation import (
     check_choice,
     check_count,
     check_dataframe,
-    check_geometry,
+    check_path,
     check_random_state,
     check_real_sequence,
 )
@@ -47,12 +47,6 @@ INPUT_COLUMNS = ("theta_rad", "psi_rad", "c_mm")
 TARGET_COLUMNS = ("q1_mm", "q2_mm", "q3_mm")
 SPLITS = ("train", "val", "test")
 _COLUMNS = (*INPUT_COLUMNS, *TARGET_COLUMNS, "split")
-
-
-def _check_path(path) -> Path:
-    if not isinstance(path, (str, Path)):
-        raise ParameterTypeError(f"path={path!r} must be a str or Path, not {type(path).__name__}")
-    return Path(path)
 
 
 def dividerand(n: int, random_state=None, ratios=(0.70, 0.15, 0.15)) -> np.ndarray:
@@ -114,7 +108,7 @@ def make_dataset(geometry: TriceptGeometry, n_samples: int = N_SAMPLES, seed: in
 def write_dataset(df: pd.DataFrame, path: str | Path) -> str:
     """Write the data set as CSV (header with units, full precision); return its SHA-256."""
     df = check_dataframe(df, "df", _COLUMNS)[list(_COLUMNS)]
-    path = _check_path(path)
+    path = check_path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     df.to_csv(path, index=False, float_format="%.17g", lineterminator="\n")
     return hashlib.sha256(path.read_bytes()).hexdigest()
@@ -137,7 +131,7 @@ def digest_sentence(digest: str) -> str:
 
 def read_dataset(path: str | Path) -> pd.DataFrame:
     """Read a CSV written by :func:`write_dataset`, checking its columns."""
-    path = _check_path(path)
+    path = check_path(path)
     if not path.is_file():
         raise ValueError(f"path={str(path)!r} is not a file")
     try:

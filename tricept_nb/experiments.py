@@ -15,13 +15,12 @@ import numpy as np
 import pandas as pd
 
 from .data import INPUT_COLUMNS, TARGET_COLUMNS, dividerand
-from .mlp import LMRegressor
+from .mlp import LM_PARAMS, LMRegressor
 from .paper import MLP, RBF
-from .rbf import NewRBRegressor
+from .rbf import NEWRB_PARAMS, NewRBRegressor
 from .trajectory import minmax_scaler
 from .validation import (
-    LM_PARAMS,
-    NEWRB_PARAMS,
+    ParameterTypeError,
     check_array,
     check_bool,
     check_count,
@@ -30,7 +29,6 @@ from .validation import (
     check_numbers,
     check_real,
     check_real_sequence,
-    check_results,
     check_seed,
 )
 from .verdicts import claim_verdict
@@ -378,3 +376,18 @@ def fractions_table(results: list[RunResult]) -> pd.DataFrame:
                      "range": f"{min(shares):.3f} – {max(shares):.3f}",
                      "verdict": claim_verdict(bool(holds(med)))})
     return pd.DataFrame(rows)
+
+
+_RESULT_FIELDS = ("network", "data", "seed", "train_mse", "test_mse", "model", "test_errors")
+
+
+def check_results(value, name: str = "results") -> list:
+    """A non-empty list of run results (:class:`RunResult`: objects
+    with ``network``, ``data``, ``seed``, the MSEs, ``model`` and ``test_errors``)."""
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ParameterTypeError(f"{name}={value!r:.80} must be a non-empty list of RunResult")
+    for i, r in enumerate(value):
+        missing = [f for f in _RESULT_FIELDS if not hasattr(r, f)]
+        if missing:
+            raise ParameterTypeError(f"{name}[{i}]={r!r:.60} is not a RunResult (no {missing[0]})")
+    return list(value)

@@ -9,10 +9,10 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from .geometry import TriceptGeometry, check_passive_leg
+from .geometry import TriceptGeometry, check_geometry, check_passive_leg
 from .kinematics import check_poses, joint_positions, rotation_from_angles
 from .paths import figures_dir
-from .validation import check_dataframe, check_geometry, check_numbers, check_real
+from .validation import check_dataframe, check_numbers, check_real
 
 #: Width [in] of a figure that fills the book's text column, and the resolution figures are
 #: drawn at: at these, text in a figure reads at the size of the text around it, and stays sharp.

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .book import word_list
+from .text import word_list
 from .verdicts import REPRODUCED
 
 __all__ = ["ROUNDING_FACTOR", "dense_agreement_finding", "error_distribution_verdict", "mlp_seed_verdict"]

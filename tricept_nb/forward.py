@@ -14,14 +14,14 @@ import numpy as np
 import pandas as pd
 from threadpoolctl import threadpool_limits
 
-from .geometry import PRESETS, TriceptGeometry
+from .geometry import TriceptGeometry, check_geometry, check_preset
 from .kinematics import check_poses, forward_kinematics, inverse_kinematics, jacobian
 from .mlp import LMRegressor
 from .paper import N_SAMPLES
 from .rbf import NewRBRegressor
-from .speed import random_workspace_poses
 from .trajectory import minmax_scaler
-from .validation import ParameterTypeError, check_choice, check_count, check_geometry, check_seed
+from .validation import ParameterTypeError, check_count, check_seed
+from .workspace import random_workspace_poses
 
 __all__ = ["pose_errors", "newton_summary", "singularity_bins", "Surrogate", "train_surrogates",
            "surrogate_table", "fk_study", "MACHINING_ACCURACY_MM", "fk_findings"]
@@ -150,7 +150,7 @@ def surrogate_table(geometry: TriceptGeometry, poses: np.ndarray, surrogates: li
 
 def fk_study(geometry_preset: str, n_test: int = 2000, seed: int = 0) -> dict:
     """Everything chapter 9 shows for one preset: Newton, singularity bins, surrogates."""
-    geometry = TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
+    geometry = check_preset(geometry_preset)
     n_test = check_count(n_test, "n_test", minimum=5)
     seed = check_seed(seed)
     poses = random_workspace_poses(n_test, seed)

@@ -7,9 +7,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .validation import check_real
+from .validation import ParameterTypeError, check_choice, check_real
 
-__all__ = ["TriceptGeometry", "PASSIVE_LEG_MODELS", "PRESETS", "check_passive_leg"]
+__all__ = ["TriceptGeometry", "PASSIVE_LEG_MODELS", "PRESETS", "check_geometry", "check_passive_leg", "check_preset"]
 
 #: Names accepted by :meth:`TriceptGeometry.preset`.
 PRESETS = ("paper_fit", "extremes_fit", "machine_size")
@@ -143,3 +143,17 @@ def _triangle(side: float) -> np.ndarray:
             [-side / (2 * s3), -side / 2, 0.0],
         ]
     )
+
+
+def check_geometry(value, name: str = "geometry"):
+    """``value`` if it is a :class:`~tricept_nb.TriceptGeometry`; a preset name gets a hint."""
+    if isinstance(value, TriceptGeometry):
+        return value
+    hint = (f"; for a preset use TriceptGeometry.preset({value!r})" if isinstance(value, str) else "")
+    raise ParameterTypeError(f"{name}={value!r} must be a TriceptGeometry, not {type(value).__name__}{hint}")
+
+
+def check_preset(value, name: str = "geometry_preset") -> TriceptGeometry:
+    """The preset geometry named ``value`` (one of :data:`PRESETS`), or a ``ValueError``
+    naming the parameter and the presets."""
+    return TriceptGeometry.preset(check_choice(value, name, PRESETS))

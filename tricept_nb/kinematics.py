@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import TriceptGeometry, check_passive_leg
-from .validation import check_array, check_bool, check_count, check_geometry, check_numbers, check_real
+from .geometry import TriceptGeometry, check_geometry, check_passive_leg
+from .validation import check_array, check_bool, check_count, check_numbers, check_real
 
 __all__ = [
     "ANGLE_LIMIT",

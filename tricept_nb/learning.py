@@ -18,17 +18,15 @@ import time
 import numpy as np
 import pandas as pd
 
-from .book import word_list
-from .geometry import PRESETS, TriceptGeometry
+from .geometry import TriceptGeometry, check_preset
 from .kinematics import inverse_kinematics
 from .mlp import LMRegressor
 from .paper import WORKSPACE
 from .rbf import NewRBRegressor, radbas_design
-from .speed import random_workspace_poses
 from .sweeps import run_sweep
+from .text import word_list
 from .trajectory import minmax_scaler
 from .validation import (
-    check_choice,
     check_count,
     check_dataframe,
     check_int_sequence,
@@ -36,6 +34,7 @@ from .validation import (
     check_real_sequence,
     check_seed,
 )
+from .workspace import random_workspace_poses
 
 __all__ = ["THRESHOLDS_MM", "evaluation_poses", "box_training_set", "mlp_point", "rbf_curve",
            "learning_curves", "smallest_reaching", "reference_rows", "learning_verdict",
@@ -80,10 +79,6 @@ def box_training_set(geometry: TriceptGeometry, n_samples: int, seed: int = 0):
     return x, y, minmax_scaler(x), minmax_scaler(y)
 
 
-def _preset(geometry_preset: str) -> TriceptGeometry:
-    return TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
-
-
 def _max_error(model, sx, sy, poses: np.ndarray, exact: np.ndarray) -> tuple[float, float]:
     start = time.perf_counter()
     pred = sy.inverse_transform(model.predict(sx.transform(poses)))
@@ -109,7 +104,7 @@ def mlp_point(geometry_preset: str, hidden: int, n_samples: int, seed: int = 0, 
         ``network``, ``size`` (hidden neurons), ``samples``, ``max |error| [mm]`` over
         :func:`evaluation_poses`, ``fit [s]`` and ``predict [µs/pose]`` (a batch of ``n_eval``).
     """
-    geometry = _preset(geometry_preset)
+    geometry = check_preset(geometry_preset)
     hidden = check_count(hidden, "hidden", maximum=500)
     epochs = check_count(epochs, "epochs", maximum=10000)
     x, y, sx, sy = box_training_set(geometry, n_samples, seed)
@@ -137,7 +132,7 @@ def rbf_curve(geometry_preset: str, n_samples: int, neurons=(10, 25, 50, 100, 20
     list of dict
         One per count in ``neurons`` (below ``n_samples``), with the keys of :func:`mlp_point`.
     """
-    geometry = _preset(geometry_preset)
+    geometry = check_preset(geometry_preset)
     neurons = check_int_sequence(neurons, "neurons", minimum=1, maximum=10000)
     spread = check_real(spread, "spread", minimum=0.0, exclusive_minimum=True)
     x, y, sx, sy = box_training_set(geometry, n_samples, seed)
@@ -197,7 +192,7 @@ def learning_curves(geometry_preset: str, hidden=(5, 10, 20), mlp_samples=(500, 
         One row per network: ``network``, ``size``, ``samples``, ``max |error| [mm]``,
         ``fit [s]``, ``predict [µs/pose]``.
     """
-    _preset(geometry_preset)
+    check_preset(geometry_preset)
     hidden = check_int_sequence(hidden, "hidden", minimum=1, maximum=500)
     mlp_samples = check_int_sequence(mlp_samples, "mlp_samples", minimum=10, maximum=10**6)
     rbf_samples = check_int_sequence(rbf_samples, "rbf_samples", minimum=10, maximum=10**5)
@@ -253,12 +248,12 @@ def reference_rows(geometry_preset: str, baselines: pd.DataFrame, seed: int = 0,
         its batch time per pose, no fit) and the baseline (its largest error over chapter 8's
         box, its fit time, its predict time per test row).
     """
-    from .bench import best_time
     from .data import dividerand
     from .paper import N_SAMPLES
     from .speed import closed_form_batch
+    from .timing import best_time
 
-    geometry = _preset(geometry_preset)
+    geometry = check_preset(geometry_preset)
     baselines = check_dataframe(baselines, "baselines", ("model", "max |error| box [mm]", "fit [s]"))
     predict = [c for c in baselines.columns if c.startswith("predict ")]
     if len(predict) != 1:

@@ -15,13 +15,26 @@ from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ._base import MultiOutputRegressor, check_predict_data
-from .validation import LM_PARAMS, ParameterTypeError, check_choice, check_count, check_estimator_params
+from .validation import ParameterTypeError, check_choice, check_count, check_estimator_params
 
-__all__ = ["LMRegressor", "nguyen_widrow", "JACOBIAN_SCALINGS", "MU_FLOOR"]
+__all__ = ["LMRegressor", "nguyen_widrow", "JACOBIAN_SCALINGS", "MU_FLOOR", "LM_PARAMS",
+           "DenseLMRegressor", "DENSE_SUMMATIONS"]
 
 JACOBIAN_SCALINGS = ("mean", "sum")
 
 _ACTIVATIONS = ("tansig", "logsig")
+
+
+#: Hyperparameters of :class:`~tricept_nb.mlp.LMRegressor` by kind: ``("int", cap)`` an
+#: integer up to ``cap``, ``"real"`` a finite real, ``"bool"``, ``"str"``, ``"random_state"``.
+#: Ranges are the estimator's own checks; these refuse the wrong kinds (strings, bools, NaN,
+#: complex) and sizes that would not fit in memory, before any range is compared.
+LM_PARAMS = {
+    "hidden_layer_size": ("int", 10_000), "max_epochs": ("int", 10_000_000), "max_fail": ("int", 10_000_000),
+    "goal": "real", "min_grad": "real", "mu": "real", "mu_dec": "real", "mu_inc": "real", "mu_max": "real",
+    "validation_fraction": "real", "normalize": "bool", "random_state": "random_state", "activation": "str",
+    "jacobian_scaling": "str",
+}
 
 
 def _activate(z: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
@@ -126,6 +139,12 @@ class LMRegressor(MultiOutputRegressor):
         Validation MSE at the same epochs (empty without validation).
     mu_curve_ : ndarray
         μ at the start of each epoch.
+    weights_ : ndarray
+        The kept weights as one vector (W1, b1, W2, b2), the argument of
+        :meth:`errors_and_jacobian`.
+    x_min_, x_scale_, y_min_, y_scale_ : ndarray
+        ``mapminmax`` of inputs and targets: ``xn = (X - x_min_) * x_scale_ - 1`` (the identity
+        without ``normalize``).
     gradient_curve_ : ndarray
         ``‖2 Jᵀe‖`` at each epoch.
     n_iter_ : int
@@ -204,12 +223,15 @@ class LMRegressor(MultiOutputRegressor):
         hidden, dhidden = _activate(xn @ w1.T + b1, self.activation)
         return hidden, dhidden, hidden @ w2.T + b2
 
-    def _errors_and_jacobian(self, w, xn, tn, need_jacobian=True, forward=None):
-        # The errors (n, s) in target units and their dense Jacobian (n·s, n_par): the plain
-        # construction, kept as the baseline of the benchmarks and the check of _normal_equations.
-        # ``forward``: _forward(w, xn), when it was computed already.
+    def errors_and_jacobian(self, w, xn, tn, need_jacobian=True, forward=None):
+        """The errors (n, s) in target units at weights ``w`` and their dense Jacobian
+        (n·s, n_par), or ``None`` without ``need_jacobian``; ``xn``, ``tn``: inputs and targets
+        already mapped by ``mapminmax`` (``(X - x_min_) * x_scale_ - 1``). The plain
+        construction: the baseline of the benchmarks and the check of the normal equations.
+        ``forward``: the forward pass at ``w``, when it was computed already.
+        """
         hidden, dhidden, yn = forward if forward is not None else self._forward(w, xn)
-        scale = 1.0 / self._y_scale  # d(target units)/d(normalized output)
+        scale = 1.0 / self.y_scale_  # d(target units)/d(normalized output)
         err = (yn - tn) * scale
         if not need_jacobian:
             return err, None
@@ -254,7 +276,7 @@ class LMRegressor(MultiOutputRegressor):
         """
         _, _, w2, _ = self._unpack(w)
         hidden, dhidden, yn = forward if forward is not None else self._forward(w, xt[:, :-1])
-        scale = 1.0 / self._y_scale
+        scale = 1.0 / self.y_scale_
         err = (yn - tn) * scale
         n, h = len(xt), self.hidden_layer_size
         ht = np.empty((n, h + 1))
@@ -284,13 +306,13 @@ class LMRegressor(MultiOutputRegressor):
         self._n_out = y2.shape[1]
         rng = np.random.default_rng(self.random_state)
         if self.normalize:
-            self._x_min, self._x_scale = self._minmax(X)
-            self._y_min, self._y_scale = self._minmax(y2)
+            self.x_min_, self.x_scale_ = self._minmax(X)
+            self.y_min_, self.y_scale_ = self._minmax(y2)
         else:  # the identity: (x + 1)·1 − 1
-            self._x_min, self._x_scale = np.full(X.shape[1], -1.0), np.ones(X.shape[1])
-            self._y_min, self._y_scale = np.full(self._n_out, -1.0), np.ones(self._n_out)
-        xn = (X - self._x_min) * self._x_scale - 1.0
-        tn = (y2 - self._y_min) * self._y_scale - 1.0
+            self.x_min_, self.x_scale_ = np.full(X.shape[1], -1.0), np.ones(X.shape[1])
+            self.y_min_, self.y_scale_ = np.full(self._n_out, -1.0), np.ones(self._n_out)
+        xn = (X - self.x_min_) * self.x_scale_ - 1.0
+        tn = (y2 - self.y_min_) * self.y_scale_ - 1.0
         n_val = int(round(self.validation_fraction * len(X)))
         if n_val >= len(X):
             n_val = 0
@@ -318,7 +340,7 @@ class LMRegressor(MultiOutputRegressor):
         # (errors, JᵀJ, Jᵀe), with J and e in target units; ``forward``: the network's forward
         # pass at ``w`` on these rows, when the step's test computed it already.
         if self._dense_jacobian:
-            err, jac = self._errors_and_jacobian(w, xt[:, :-1], tt, forward=forward)
+            err, jac = self.errors_and_jacobian(w, xt[:, :-1], tt, forward=forward)
             return err, jac.T @ jac, jac.T @ err.ravel()
         return self._normal_equations(w, xt, tt, layout, forward)
 
@@ -327,7 +349,7 @@ class LMRegressor(MultiOutputRegressor):
 
     def _perf_and_forward(self, w, x, t) -> tuple[float, tuple]:
         forward = self._forward(w, x)
-        err = self._errors_and_jacobian(w, x, t, False, forward)[0]
+        err = self.errors_and_jacobian(w, x, t, False, forward)[0]
         return float(np.mean(err**2)), forward
 
     def _train(self, w, x_train, tt, xv, tv) -> None:
@@ -397,7 +419,7 @@ class LMRegressor(MultiOutputRegressor):
         w1, b1, w2, b2 = self._unpack(best_w)
         self.coefs_ = [w1.copy(), w2.copy()]
         self.intercepts_ = [b1.copy(), b2.copy()]
-        self._w = best_w
+        self.weights_ = best_w
         self.loss_curve_ = np.array(losses)
         self.validation_curve_ = np.array(vlosses)
         self.mu_curve_ = np.array(mus)
@@ -411,22 +433,51 @@ class LMRegressor(MultiOutputRegressor):
         """Network outputs for ``X``, in target units."""
         check_is_fitted(self, "coefs_")
         X = check_predict_data(self, X)
-        xn = (X - self._x_min) * self._x_scale - 1.0
-        yn = self._forward(self._w, xn)[2]
-        y = (yn + 1.0) / self._y_scale + self._y_min
+        xn = (X - self.x_min_) * self.x_scale_ - 1.0
+        yn = self._forward(self.weights_, xn)[2]
+        y = (yn + 1.0) / self.y_scale_ + self.y_min_
         return self._output(y)
 
     def staged_predict(self, X):
         """Outputs for ``X`` of the network at each epoch 0 … ``n_iter_`` (a generator)."""
         check_is_fitted(self, "coefs_")
         X = check_predict_data(self, X)
-        xn = (X - self._x_min) * self._x_scale - 1.0
+        xn = (X - self.x_min_) * self.x_scale_ - 1.0
         for w in self._path:
-            yield self._output((self._forward(w, xn)[2] + 1.0) / self._y_scale + self._y_min)
+            yield self._output((self._forward(w, xn)[2] + 1.0) / self.y_scale_ + self.y_min_)
 
 
 #: trainlm keeps μ at or above this after a decrease (``mu = max(mu*mu_dec, 1e-20)``).
 MU_FLOOR = 1e-20
+
+
+class DenseLMRegressor(LMRegressor):
+    """:class:`LMRegressor` forming the dense (n·s) × n_par Jacobian and JᵀJ by a matrix
+    product: the plain construction, the reference the benchmarks and tests hold the
+    structured normal equations against (:func:`tricept_nb.bench.lm_vs_dense`)."""
+
+    _dense_jacobian = True
+    #: The order of the sums over the Jacobian's rows: "blas" (one matrix product), "reversed"
+    #: (the rows in reverse), "halves" (two products added), "einsum" (numpy's own loops).
+    summation = "blas"
+
+    def _system(self, w, xt, tt, layout, forward=None):
+        if self.summation == "blas":
+            return super()._system(w, xt, tt, layout, forward)
+        err, jac = self.errors_and_jacobian(w, xt[:, :-1], tt, forward=forward)
+        e = err.ravel()
+        if self.summation == "reversed":
+            jac, e = jac[::-1], e[::-1]
+        elif self.summation == "halves":
+            k = len(jac) // 2
+            return err, jac[:k].T @ jac[:k] + jac[k:].T @ jac[k:], jac[:k].T @ e[:k] + jac[k:].T @ e[k:]
+        elif self.summation == "einsum":
+            return err, np.einsum("ni,nj->ij", jac, jac), np.einsum("ni,n->i", jac, e)
+        return err, jac.T @ jac, jac.T @ e
+
+
+#: The other summation orders of :class:`DenseLMRegressor`, for its own rounding spread.
+DENSE_SUMMATIONS = ("reversed", "halves", "einsum")
 
 
 def _solve_damped(jj: np.ndarray, mu: float, je: np.ndarray) -> np.ndarray | None:

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import fcntl
 import os
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["build_dir", "figures_dir", "data_dir"]
+__all__ = ["build_dir", "figures_dir", "data_dir", "locked"]
 
 
 def build_dir() -> Path:
@@ -28,3 +31,15 @@ def data_dir() -> Path:
     path = build_dir() / "data"
     path.mkdir(parents=True, exist_ok=True)
     return path
+
+
+@contextmanager
+def locked(lock_path: Path) -> Iterator[None]:
+    """Hold an exclusive ``flock`` on ``lock_path`` (created if missing) for the ``with`` block:
+    one writer at a time among processes sharing a build folder (the chapters run two at once)."""
+    with open(lock_path, "a+b") as fh:
+        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)

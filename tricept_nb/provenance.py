@@ -22,7 +22,6 @@ What the manifest guarantees:
 from __future__ import annotations
 
 import atexit
-import fcntl
 import hashlib
 import json
 import os
@@ -31,10 +30,10 @@ import subprocess
 import tempfile
 import time
 import warnings
-from contextlib import contextmanager
 from pathlib import Path
 
-from .paths import figures_dir
+from .paths import figures_dir, locked
+from .validation import check_path
 
 __all__ = ["set_context", "current_context", "record", "read_manifest", "commit", "staged_path",
            "finish", "discard"]
@@ -124,29 +123,13 @@ def commit() -> str:
 def staged_path(path: Path) -> Path:
     """Where to write the figure whose final place is ``path``: ``path`` itself outside a
     kernel; in a kernel, a staging folder whose files :func:`finish` moves into place."""
-    path = _check_path(path)
+    path = check_path(path)
     if _kernel() is None:
         return path
     if _RUN["staging"] is None or not Path(_RUN["staging"]).exists():
         _sweep_staging(path.parent)
         _RUN["staging"] = tempfile.mkdtemp(prefix=".staging-", dir=path.parent)
     return Path(_RUN["staging"]) / path.name
-
-
-def _check_path(path) -> Path:
-    if not isinstance(path, (str, Path)):
-        raise TypeError(f"path={path!r} must be a str or Path, not {type(path).__name__}")
-    return Path(path)
-
-
-@contextmanager
-def _locked(manifest_path: Path):
-    with open(manifest_path.with_name(manifest_path.name + ".lock"), "a+b") as fh:
-        fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(fh.fileno(), fcntl.LOCK_UN)
 
 
 def _read(path: Path) -> dict:
@@ -184,7 +167,7 @@ def _write(path: Path, manifest: dict) -> None:
 
 
 def _update(manifest_path: Path, entries: dict, moves: list[tuple[Path, Path]]) -> None:
-    with _locked(manifest_path):
+    with locked(manifest_path.with_name(manifest_path.name + ".lock")):
         manifest = _read(manifest_path)
         for src, dst in moves:
             os.replace(src, dst)
@@ -200,7 +183,7 @@ def record(name: str, path: Path) -> dict:
     """
     if not isinstance(name, str) or not name or "/" in name:
         raise TypeError(f"name={name!r} must be a figure name such as 'fig1_mechanism'")
-    path = _check_path(path)
+    path = check_path(path)
     written = staged_path(path)
     if not written.is_file():
         raise ValueError(f"path={str(path)!r}: no figure was written there")
@@ -266,5 +249,5 @@ def _drop_staging() -> None:
 def read_manifest() -> dict:
     """``build/figures/manifest.json`` as a dict (empty if none yet, or if it is corrupt)."""
     path = figures_dir() / "manifest.json"
-    with _locked(path):
+    with locked(path.with_name(path.name + ".lock")):
         return _read(path)

@@ -36,16 +36,22 @@ from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
 from ._base import MultiOutputRegressor, check_predict_data
-from .validation import NEWRB_PARAMS, check_array, check_choice, check_estimator_params, check_real
+from .validation import MAX_SAMPLES, check_array, check_choice, check_estimator_params, check_real
 
 __all__ = ["NewRBRegressor", "radbas_design", "solve_output_layer", "RADBAS_HALF",
-           "CANDIDATES", "SELECTIONS", "SOLVERS"]
+           "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"]
 
 #: sqrt(−ln 0.5): radbas(RADBAS_HALF) = 0.5, MATLAB's bias factor 0.8326.
 RADBAS_HALF = float(np.sqrt(-np.log(0.5)))
 CANDIDATES = ("all", "distinct")
 SELECTIONS = ("toolbox", "stable")
 SOLVERS = ("qr", "lstsq")
+
+#: Hyperparameters of :class:`~tricept_nb.rbf.NewRBRegressor`, as :data:`~tricept_nb.mlp.LM_PARAMS`.
+NEWRB_PARAMS = {
+    "spread": "real", "goal": "real", "tol": "real", "max_neurons": ("int", MAX_SAMPLES),
+    "group_repeats": "bool", "candidates": "str", "selection": "str", "solver": "str",
+}
 
 
 def radbas_design(X: np.ndarray, centres: np.ndarray, spread: float) -> np.ndarray:

@@ -42,14 +42,14 @@ def headline_markdown(results: dict | None = None) -> str:
         f"- **Equations.** {len(errata)} errata: " + "; ".join(f"{e.equation}, {e.term}" for e in errata)
         + " (chapter 1, each printed form beside the derived one).",
     ]
-    ranges = report._network_ranges(res)
+    ranges = report.network_ranges(res)
     parts = [f"MLP {r['data']} test MSE {r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']})"
              for r in ranges if r["network"] == "MLP"]
     # newrb's MSE is decided by rounding: its 5–95 % band over seeds × row orders.
     parts += [f"RBF {r['data']} training MSE at {r['neurons']} neurons, 5–95 % of {r['runs']} runs "
               f"{r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']} the band; lower than {r['above']} of the runs)"
               for r in ranges if r["network"] == "RBF"]
-    fewest, most = report._toolbox_repeats(res)
+    fewest, most = report.toolbox_repeats(res)
     n_seeds = len({r.seed for r in res["mlp"]})
     draws = next(r["draws"] for r in ranges if r["network"] == "RBF")
     lines.append(f"- **Networks** (MLP over {n_seeds} seeds and both trainlm scalings; newrb as the toolbox runs "

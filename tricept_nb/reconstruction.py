@@ -14,10 +14,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .geometry import TriceptGeometry, check_passive_leg
+from .geometry import TriceptGeometry, check_geometry, check_passive_leg
 from .kinematics import check_poses, inverse_kinematics, jacobian
 from .paper import TABLE1, WORKSPACE
-from .validation import ParameterTypeError, check_array, check_count, check_geometry, check_real
+from .validation import ParameterTypeError, check_array, check_count, check_real
 
 if TYPE_CHECKING:
     import pandas as pd

@@ -14,8 +14,6 @@ import pandas as pd
 
 from . import experiments as ex
 from . import rounding, symbolic, trajectory
-from .bench import best_time
-from .book import as_printed
 from .cache import cached
 from .data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
 from .geometry import TriceptGeometry
@@ -25,11 +23,14 @@ from .paper import GOAL_ERROR, MLP, N_SAMPLES, RBF, TABLE1, TABLE2, TABLE_COLUMN
 from .provenance import read_manifest
 from .rbf import NewRBRegressor
 from .reconstruction import fit_geometry
+from .text import as_printed
+from .timing import best_time
 from .validation import check_dataframe
 from .verdicts import DIFFERS, NOT_TESTABLE, REPRODUCED, WRONG, check_verdict, claim_verdict
 
 __all__ = ["chapter_results", "reproduction_table", "timing_table", "figure_manifest_markdown", "to_markdown",
-           "BADGES", "badge", "section_of", "verdict_counts", "summary_markdown"]
+           "BADGES", "badge", "section_of", "verdict_counts", "summary_markdown", "equation_rows", "table_rows",
+           "network_ranges", "toolbox_repeats", "rbf_rows", "beyond_rows"]
 
 SEEDS = [0, 1, 2, 3, 4]
 
@@ -76,7 +77,8 @@ def _g(x) -> str:
     return as_printed(x) if isinstance(x, (int, float, np.integer, np.floating)) else str(x)
 
 
-def _equation_rows() -> list[dict]:
+def equation_rows() -> list[dict]:
+    """The report's rows for the paper's equations: one per derived equation, errata marked *cannot be right as printed*."""
     errata = symbolic.errata()
     closure = symbolic.leg_length_from_loop_closure()["check"] == 0
     rows = []
@@ -114,7 +116,8 @@ def _equation_rows() -> list[dict]:
     return rows
 
 
-def _table_rows(df: pd.DataFrame) -> list[dict]:
+def table_rows(df: pd.DataFrame) -> list[dict]:
+    """The report's rows for Tables 1 and 2: each printed cell beside ours from ``df`` (the data set)."""
     values = df[list(INPUT_COLUMNS + TARGET_COLUMNS)].to_numpy()
     ours = {"1": trajectory.statistics_table(values), "2": trajectory.normalized_statistics_table(values)}
     printed = {"1": TABLE1, "2": TABLE2}
@@ -150,12 +153,12 @@ def _kink(curve: np.ndarray, start: int) -> int:
     return int(np.argmax(np.abs(np.diff(slope[start:]))) + start + 1)
 
 
-def _network_ranges(res: dict) -> list[dict]:
-    # The networks' MSE: the MLP's test MSE as a range over seeds and both trainlm scalings;
-    # the RBF's training MSE at the paper's neuron counts as a distribution over seeds × row
-    # orders (rounding decides it), as the toolbox runs it: lo and hi are its 5 % and 95 %
-    # quantiles, side is where the paper's value lies against them (rounding.paper_side), and
-    # "reached by" the variants whose band holds the paper's value.
+def network_ranges(res: dict) -> list[dict]:
+    """The networks' MSE: the MLP's test MSE as a range over seeds and both trainlm scalings;
+    the RBF's training MSE at the paper's neuron counts as a distribution over seeds × row
+    orders (rounding decides it), as the toolbox runs it: lo and hi are its 5 % and 95 %
+    quantiles, side is where the paper's value lies against them (rounding.paper_side), and
+    "reached by" the variants whose band holds the paper's value."""
     out = []
     for data, key in (("normalized", "mse_normalized"), ("real", "mse_real")):
         tests = [r.test_mse for runs in (res["mlp"], res["mlp_sum"]) for r in runs if r.data == data]
@@ -184,17 +187,17 @@ def _rbf_distribution(study: dict) -> list[dict]:
     return out
 
 
-def _toolbox_repeats(res: dict) -> tuple[int, int]:
-    # Fewest and most repeat picks of newrb as the toolbox runs it, in 20 neurons, over seeds ×
-    # row orders and both kinds of data.
+def toolbox_repeats(res: dict) -> tuple[int, int]:
+    """Fewest and most repeat picks of newrb as the toolbox runs it, in 20 neurons, over seeds ×
+    row orders and both kinds of data."""
     runs = res["rounding"]["runs"]
     picks = runs.loc[(runs.variant == "toolbox") & (runs.neurons == RBF["max_neurons"]), "repeat picks"]
     return int(picks.min()), int(picks.max())
 
 
-def _rbf_rows(study: dict) -> list[dict]:
-    # The report's RBF MSE rows and the plateau row, each stating its frequency over seeds ×
-    # row orders; verdicts by rounding.side_verdict and rounding.plateau_holds.
+def rbf_rows(study: dict) -> list[dict]:
+    """The report's RBF MSE rows and the plateau row, each stating its frequency over seeds ×
+    row orders; verdicts by rounding.side_verdict and rounding.plateau_holds."""
     rows = []
     for r in _rbf_distribution(study):
         others = [v for v in r["reached by"] if v != "toolbox"]
@@ -226,14 +229,14 @@ def _rbf_rows(study: dict) -> list[dict]:
 
 def _network_rows(res: dict) -> list[dict]:
     rows = []
-    for r in _network_ranges(res):
+    for r in network_ranges(res):
         if r["network"] != "MLP":
             continue
         companion = (f"test MSE over {len(SEEDS)} seeds and both trainlm scalings: {r['lo']:.2g} – {r['hi']:.2g}; "
                      f"the paper's value lies {r['side']} the range (chapter 3, Which trainlm)")
         rows.append({"item": f"MLP MSE, {r['data']} data", "paper": _g(r["paper"]), "companion": companion,
                      "verdict": REPRODUCED if r["side"] == "inside" else DIFFERS})
-    rbf = _rbf_rows(res["rounding"])
+    rbf = rbf_rows(res["rounding"])
     rows += rbf[:-1]
     mlp_n = next(r for r in res["mlp"] if r.data == "normalized" and r.seed == 0).model
     rows.append({"item": "MLP curve, Section 4.2", "paper": "rapid fall over the first 10 epochs, then mild slope",
@@ -260,12 +263,12 @@ def _network_rows(res: dict) -> list[dict]:
                  "companion": "1e-3 is compared with MSEs in normalized units and in mm²; 1e-3 mm² is an RMS "
                               "error of 32 µm, 1e-3 normalized² one of 6 mm: one level for two units",
                  "verdict": WRONG})
-    rows += _beyond_rows(res)
+    rows += beyond_rows(res)
     return rows
 
 
-def _beyond_rows(res: dict) -> list[dict]:
-    # Chapters 11–12: what a surrogate would need, and where the workspace is ill-conditioned.
+def beyond_rows(res: dict) -> list[dict]:
+    """Chapters 11–12: what a surrogate would need, and where the workspace is ill-conditioned."""
     rows = []
     if "learning" in res:
         parts = []
@@ -332,7 +335,7 @@ def _check_results(results) -> dict:
 def reproduction_table(results: dict | None = None) -> pd.DataFrame:
     """One row per equation, table cell, figure and number of Sections 2–4, with the verdict."""
     res = chapter_results() if results is None else _check_results(results)
-    rows = _equation_rows() + _figure_rows(res) + _network_rows(res) + _table_rows(res["df"])
+    rows = equation_rows() + _figure_rows(res) + _network_rows(res) + table_rows(res["df"])
     for row in rows:
         check_verdict(row["verdict"])
     return pd.DataFrame(rows, columns=["item", "paper", "companion", "verdict"])

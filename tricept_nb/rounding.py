@@ -25,17 +25,9 @@ from threadpoolctl import threadpool_limits
 from .data import INPUT_COLUMNS, TARGET_COLUMNS
 from .experiments import FLAT_SHARE, RBF_VARIANTS, make_split
 from .paper import RBF
-from .rbf import NewRBRegressor, radbas_design, solve_output_layer
+from .rbf import NEWRB_PARAMS, NewRBRegressor, radbas_design, solve_output_layer
 from .sweeps import check_n_jobs, run_sweep
-from .validation import (
-    NEWRB_PARAMS,
-    check_count,
-    check_dataframe,
-    check_int_sequence,
-    check_real,
-    check_real_sequence,
-    check_seed,
-)
+from .validation import check_count, check_dataframe, check_int_sequence, check_real, check_real_sequence, check_seed
 from .verdicts import DIFFERS, REPRODUCED
 
 __all__ = ["N_DRAWS", "N_JOBS", "QUANTILES", "row_order", "rounding_draw", "rounding_study", "distribution_table",

@@ -11,15 +11,17 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .data import make_dataset
+from .data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
 from .experiments import make_split, run_mlp, run_rbf
-from .geometry import TriceptGeometry
-from .kinematics import inverse_kinematics
-from .speed import ScaledModel, random_workspace_poses
+from .geometry import TriceptGeometry, check_geometry
+from .kinematics import check_poses, inverse_kinematics
+from .scaled import ScaledModel
+from .sweeps import run_sweep
 from .trajectory import paper_trajectory
-from .validation import check_count, check_geometry, check_int_sequence
+from .validation import check_bool, check_choice, check_count, check_dataframe, check_int_sequence, check_seed
+from .workspace import random_workspace_poses
 
-__all__ = ["interpolated_geometries", "angle_dependence", "geometry_sweep", "geometry_findings"]
+__all__ = ["interpolated_geometries", "angle_dependence", "geometry_task", "geometry_sweep", "geometry_findings"]
 
 
 def interpolated_geometries(n_points: int = 7) -> list[TriceptGeometry]:
@@ -43,32 +45,6 @@ def angle_dependence(geometry: TriceptGeometry) -> float:
     return float(np.max(np.abs(inverse_kinematics(x, geometry) - inverse_kinematics(level, geometry))))
 
 
-def geometry_sweep(n_points: int = 7, seeds=(0, 1, 2), n_box: int = 5000) -> pd.DataFrame:
-    """Test MSE (median over ``seeds``) of both networks on both kinds of data, per geometry,
-    and the largest error [mm] of the first seed's normalized-data networks over ``n_box``
-    random poses of the workspace box."""
-    n_points = check_count(n_points, "n_points", minimum=2, maximum=1000)
-    seeds = check_int_sequence(seeds, "seeds", minimum=0, max_length=1000)
-    n_box = check_count(n_box, "n_box")
-    box = random_workspace_poses(n_box, 7)
-    rows = []
-    for g in interpolated_geometries(n_points):
-        df = make_dataset(g)
-        exact = inverse_kinematics(box, g)
-        row = {"a [mm]": g.a, "b [mm]": g.b, "d [mm]": g.d, "angle effect [mm]": angle_dependence(g)}
-        for normalized in (True, False):
-            kind = "normalized" if normalized else "real"
-            for net, run in (("MLP", run_mlp), ("RBF", run_rbf)):
-                results = [run(df, normalized=normalized, seed=s) for s in seeds]
-                row[f"{net} {kind}"] = float(np.median([r.test_mse for r in results]))
-                if normalized:
-                    split = make_split(df, normalized=True, seed=seeds[0])
-                    pred = ScaledModel(results[0].model, split.x_scaler, split.y_scaler).predict(box)
-                    row[f"{net} box max |error| [mm]"] = float(np.max(np.abs(pred - exact)))
-        rows.append(row)
-    return pd.DataFrame(rows)
-
-
 def _change(orders: float) -> str:
     return f"{'grows' if orders > 0 else 'falls'} by {abs(orders):.1f} orders of magnitude"
 
@@ -76,8 +52,8 @@ def _change(orders: float) -> str:
 def geometry_findings(sweep: pd.DataFrame) -> str:
     """Chapter 7's findings over :func:`geometry_sweep`, from its first (reconstructed) to its
     last (machine-size) row, each sentence chosen by the numbers it states."""
-    from .book import as_printed, word_list
     from .paper import MLP, RBF
+    from .text import as_printed, word_list
 
     first, last = sweep.iloc[0], sweep.iloc[-1]
 
@@ -114,3 +90,89 @@ def geometry_findings(sweep: pd.DataFrame) -> str:
     if smallest:
         text.append("The paper's accuracy is a property of a robot whose legs barely depend on its orientation.")
     return " ".join(text)
+
+
+def geometry_task(geometry: TriceptGeometry, network: str, normalized: bool, seed: int,
+                  box: np.ndarray | None = None, df: pd.DataFrame | None = None) -> dict:
+    """One cell of the geometry sweep: a network trained on one geometry's data set.
+
+    Parameters
+    ----------
+    geometry : TriceptGeometry
+    network : {"MLP", "RBF"}
+    normalized : bool
+        Train on [0, 1]-normalized data (``True``) or on real units.
+    seed : int
+        The dividerand split and, for the MLP, the initial weights.
+    box : ndarray, shape (n_box, 3), optional
+        Poses θ, ψ [rad], c [mm] over which to measure the largest error (normalized only).
+    df : DataFrame, optional
+        ``make_dataset(geometry)``, when the caller built it already (a sweep builds each
+        geometry's data set once, not once per task).
+
+    Returns
+    -------
+    dict
+        ``test_mse`` in the network's units; ``box_max_mm``, the largest |error| [mm] over
+        ``box`` (``None`` without a box).
+    """
+    geometry = check_geometry(geometry)
+    network = check_choice(network, "network", ("MLP", "RBF"))
+    normalized = check_bool(normalized, "normalized")
+    seed = check_seed(seed)
+    if box is not None:
+        if not normalized:
+            raise ValueError("box is measured on normalized-data networks only: normalized=False")
+        box = check_poses(box, "box")
+    df = make_dataset(geometry) if df is None else check_dataframe(df, "df", (*INPUT_COLUMNS, *TARGET_COLUMNS))
+    result = (run_mlp if network == "MLP" else run_rbf)(df, normalized=normalized, seed=seed)
+    out = {"test_mse": result.test_mse, "box_max_mm": None}
+    if box is not None:
+        split = make_split(df, normalized=True, seed=seed)
+        pred = ScaledModel(result.model, split.x_scaler, split.y_scaler).predict(box)
+        out["box_max_mm"] = float(np.max(np.abs(pred - inverse_kinematics(box, geometry))))
+    return out
+
+
+def geometry_sweep(n_points: int = 7, seeds=(0, 1, 2), n_box: int = 5000, *,
+                   n_jobs: int | None = 1, backend: str | None = None) -> pd.DataFrame:
+    """Test MSE (median over ``seeds``) of both networks on both kinds of data, per geometry
+    of :func:`interpolated_geometries`, and the largest error [mm] of the first seed's
+    normalized-data networks over ``n_box`` random poses of the workspace box (chapter 7).
+
+    Each geometry, network, kind of data and seed is one :func:`geometry_task`, run through
+    :func:`~tricept_nb.sweeps.run_sweep`: serially in this process (``n_jobs=1``, the
+    default), on the cores of one machine or on a cluster (``n_jobs``, ``backend`` as
+    ``run_sweep``), value for value the same frame.
+
+    Returns
+    -------
+    DataFrame, shape (n_points, 10)
+    """
+    n_points = check_count(n_points, "n_points", minimum=2, maximum=1000)
+    seeds = check_int_sequence(seeds, "seeds", minimum=0, max_length=1000)
+    n_box = check_count(n_box, "n_box")
+    box = random_workspace_poses(n_box, 7)
+    geometries = interpolated_geometries(n_points)
+    keys, tasks = [], []
+    for gi, g in enumerate(geometries):
+        df = make_dataset(g)
+        for normalized in (True, False):
+            for net in ("MLP", "RBF"):
+                for k, s in enumerate(seeds):
+                    keys.append((gi, net, normalized, k))
+                    tasks.append(dict(geometry=g, network=net, normalized=normalized, seed=s,
+                                      box=box if normalized and k == 0 else None, df=df))
+    cells = dict(zip(keys, run_sweep(geometry_task, tasks, n_jobs=n_jobs, backend=backend), strict=True))
+    rows = []
+    for gi, g in enumerate(geometries):
+        row = {"a [mm]": g.a, "b [mm]": g.b, "d [mm]": g.d, "angle effect [mm]": angle_dependence(g)}
+        for normalized in (True, False):
+            kind = "normalized" if normalized else "real"
+            for net in ("MLP", "RBF"):
+                mses = [cells[(gi, net, normalized, k)]["test_mse"] for k in range(len(seeds))]
+                row[f"{net} {kind}"] = float(np.median(mses))
+                if normalized:
+                    row[f"{net} box max |error| [mm]"] = cells[(gi, net, normalized, 0)]["box_max_mm"]
+        rows.append(row)
+    return pd.DataFrame(rows)

@@ -13,23 +13,14 @@ import math
 import numpy as np
 import pandas as pd
 
-from .bench import best_time
-from .geometry import PRESETS, TriceptGeometry
+from .geometry import TriceptGeometry, check_geometry, check_preset
 from .kinematics import ANGLE_LIMIT, check_poses, inverse_kinematics
-from .paper import WORKSPACE
-from .rbf import RADBAS_HALF
-from .validation import (
-    ParameterTypeError,
-    check_choice,
-    check_count,
-    check_geometry,
-    check_random_state,
-    check_real,
-    check_seed,
-)
+from .scaled import RBF_FOLDED, ScaledModel, check_scaled, free_variables, mlp_single, rbf_rounding_bound, rbf_single
+from .timing import best_time
+from .validation import check_count, check_real, check_seed
+from .workspace import random_workspace_poses
 
-__all__ = ["closed_form_single", "closed_form_batch", "mlp_single", "rbf_single", "ScaledModel",
-           "random_workspace_poses", "trained_pair", "speed_report", "speed_table", "speed_verdict"]
+__all__ = ["closed_form_single", "closed_form_batch", "trained_pair", "speed_report", "speed_table", "speed_verdict"]
 
 _S3 = math.sqrt(3.0)
 
@@ -92,120 +83,6 @@ def _closed_form_batch(poses: np.ndarray, a: float, b: float, d: float) -> np.nd
     return np.sqrt(out, out=out)
 
 
-class ScaledModel:
-    """A network trained on [0, 1]-normalized data, wrapped to take poses and return mm.
-
-    Parameters
-    ----------
-    model : fitted estimator
-    x_scaler, y_scaler : fitted ``MinMaxScaler``
-    """
-
-    def __init__(self, model, x_scaler, y_scaler):
-        self.model, self.x_scaler, self.y_scaler = model, x_scaler, y_scaler
-
-    def predict(self, poses) -> np.ndarray:
-        """Leg lengths [mm] for poses (n, 3)."""
-        return self.y_scaler.inverse_transform(self.model.predict(self.x_scaler.transform(poses)))
-
-
-def _preset(geometry_preset) -> TriceptGeometry:
-    return TriceptGeometry.preset(check_choice(geometry_preset, "geometry_preset", PRESETS))
-
-
-def _affine(scaler) -> tuple[np.ndarray, np.ndarray]:
-    return scaler.scale_, scaler.min_  # x' = x * scale + min
-
-
-def _check_scaled(scaled, name: str, kind: type) -> None:
-    from sklearn.utils.validation import check_is_fitted
-
-    if not isinstance(scaled, ScaledModel) or not isinstance(scaled.model, kind):
-        raise ParameterTypeError(f"{name}={scaled!r:.80} must be a ScaledModel around a fitted {kind.__name__}")
-    check_is_fitted(scaled.model)
-
-
-def mlp_single(scaled: ScaledModel):
-    """One-pose evaluation of a :class:`~tricept_nb.mlp.LMRegressor` as plain numpy products,
-    with both scalings and ``mapminmax`` folded into the weights."""
-    from .mlp import LMRegressor
-
-    _check_scaled(scaled, "scaled", LMRegressor)
-    m = scaled.model
-    sx, mx = _affine(scaled.x_scaler)
-    sy, my = _affine(scaled.y_scaler)
-    # pose → [0,1] → [−1,1] (inside the net): x_n = (x*sx + mx − xmin)*xs − 1
-    gain = sx * m._x_scale
-    shift = (mx - m._x_min) * m._x_scale - 1.0
-    w1 = m.coefs_[0] * gain
-    b1 = m.intercepts_[0] + m.coefs_[0] @ shift
-    # net output y_n → [0,1]: (y_n + 1)/ys + ymin → mm: (· − my)/sy
-    out_gain = 1.0 / (m._y_scale * sy)
-    w2 = m.coefs_[1] * out_gain[:, np.newaxis]
-    b2 = (m.intercepts_[1] + 1.0) * out_gain + (m._y_min - my) / sy
-    tanh = np.tanh
-
-    def evaluate(pose):
-        return w2 @ tanh(w1 @ pose + b1) + b2
-
-    return evaluate
-
-
-def rbf_single(scaled: ScaledModel):
-    """One-pose evaluation of a :class:`~tricept_nb.rbf.NewRBRegressor` in plain numpy."""
-    from .rbf import NewRBRegressor
-
-    _check_scaled(scaled, "scaled", NewRBRegressor)
-    m = scaled.model
-    sx, mx = _affine(scaled.x_scaler)
-    sy, my = _affine(scaled.y_scaler)
-    centres = (m.centres_ - mx) / sx  # back in pose units
-    weight = (RADBAS_HALF / m.spread * sx) ** 2
-    coef = m.coef_ / sy
-    bias = (m.intercept_ - my) / sy
-    exp = np.exp
-
-    def evaluate(pose):
-        diff = centres - pose
-        return exp(-(diff * diff) @ weight) @ coef + bias
-
-    return evaluate
-
-
-#: The folded parameters :func:`rbf_single`'s function holds, by name.
-RBF_FOLDED = ("centres", "weight", "coef", "bias")
-
-
-def _free_variables(func, names) -> tuple:
-    # The folded weights of mlp_single / rbf_single, by name: one computation, not two.
-    cells = dict(zip(func.__code__.co_freevars, (c.cell_contents for c in func.__closure__ or ()), strict=True))
-    missing = [n for n in names if n not in cells]
-    if missing:  # pragma: no cover - guards a change of mlp_single / rbf_single
-        raise RuntimeError(f"{func.__qualname__} no longer holds {missing}")
-    return tuple(np.ascontiguousarray(cells[n], dtype=float) for n in names)
-
-
-def _rbf_rounding_bound(folded: tuple, poses: np.ndarray) -> np.ndarray:
-    # Two summation orders of the RBF's output Σ_j act_j·coef_j + bias differ by at most
-    # 2·γ_n·(Σ_j |act_j·coef_j| + |bias|) (n terms, γ_n = n·eps/(1 − n·eps)), per pose and
-    # output; ``folded``: rbf_single's parameters (RBF_FOLDED). The toolbox's basic solution can
-    # give large coefficients of opposite signs, whose cancellation leaves fewer digits than the
-    # outputs' size suggests.
-    centres, weight, coef, bias = folded
-    poses = np.atleast_2d(poses)
-    act = np.exp(-((poses[:, np.newaxis, :] - centres[np.newaxis]) ** 2) @ weight)
-    n = len(centres) + 1
-    gamma = n * np.finfo(float).eps / (1 - n * np.finfo(float).eps)
-    return 2 * gamma * (act @ np.abs(coef) + np.abs(bias))
-
-
-def random_workspace_poses(n: int, seed: int = 0) -> np.ndarray:
-    """``n`` poses drawn uniformly from the paper's workspace box."""
-    n = check_count(n, "n")
-    rng = np.random.default_rng(check_random_state(seed, "seed"))
-    return np.column_stack([rng.uniform(*WORKSPACE[k], n) for k in ("theta", "psi", "c")])
-
-
 def speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *, n_batch: int = 10**6,
                 n_single: int = 2000, repeat: int = 3, seed: int = 0) -> pd.DataFrame:
     """Time per pose (one at a time) and for ``n_batch`` poses at once, with the max error [mm]
@@ -221,8 +98,8 @@ def speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *
     from .mlp import LMRegressor
     from .rbf import NewRBRegressor
 
-    _check_scaled(mlp, "mlp", LMRegressor)
-    _check_scaled(rbf, "rbf", NewRBRegressor)
+    check_scaled(mlp, "mlp", LMRegressor)
+    check_scaled(rbf, "rbf", NewRBRegressor)
     n_batch = check_count(n_batch, "n_batch")
     n_single = check_count(n_single, "n_single", maximum=n_batch)
     repeat = check_count(repeat, "repeat", maximum=1000)
@@ -251,7 +128,7 @@ def speed_table(geometry: TriceptGeometry, mlp: ScaledModel, rbf: ScaledModel, *
     p0 = singles[0]
     assert np.allclose(mlp_fast(p0), mlp.predict(p0[np.newaxis])[0], rtol=1e-9, atol=1e-9)
     assert np.all(np.abs(rbf_fast(p0) - rbf.predict(p0[np.newaxis])[0])
-                  <= 1e-9 + 1e-9 * np.abs(rbf_fast(p0)) + _rbf_rounding_bound(_free_variables(rbf_fast, RBF_FOLDED), p0)[0])
+                  <= 1e-9 + 1e-9 * np.abs(rbf_fast(p0)) + rbf_rounding_bound(free_variables(rbf_fast, RBF_FOLDED), p0)[0])
     base_single, (base_batch, _) = rows["closed form (10)-(12)"]
     out = []
     for name, (single, (batch, pred)) in rows.items():
@@ -279,7 +156,7 @@ def trained_pair(geometry: TriceptGeometry, seed: int = 0) -> tuple[ScaledModel,
 
 def speed_report(geometry_preset: str, n_batch: int = 10**6, seed: int = 0) -> pd.DataFrame:
     """:func:`speed_table` for a preset, with the networks of :func:`trained_pair`."""
-    geometry = _preset(geometry_preset)
+    geometry = check_preset(geometry_preset)
     n_batch = check_count(n_batch, "n_batch")
     seed = check_seed(seed)
     mlp, rbf = trained_pair(geometry, seed)
@@ -294,7 +171,7 @@ def speed_verdict(table: pd.DataFrame) -> str:
     The claim holds if a network is faster than the closed form (10)–(12), one pose at a time
     or in a batch; the closed form is called exact where it errs by at most 1e-9 mm.
     """
-    from .book import word_list
+    from .text import word_list
     from .verdicts import claim_verdict
 
     closed_name, general_name = "closed form (10)-(12)", "inverse_kinematics (checked, general)"

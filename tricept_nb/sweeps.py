@@ -27,25 +27,17 @@ import pandas as pd
 from joblib import Parallel, delayed, parallel_config
 from threadpoolctl import threadpool_limits
 
-from .data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
-from .experiments import RunResult, make_split, run_mlp, run_rbf, run_seeds
-from .geometry import TriceptGeometry
-from .kinematics import check_poses, inverse_kinematics
-from .sensitivity import angle_dependence, interpolated_geometries
-from .speed import ScaledModel, random_workspace_poses
+from .data import INPUT_COLUMNS, TARGET_COLUMNS
+from .experiments import RunResult, run_seeds
 from .validation import (
     ParameterTypeError,
-    check_bool,
     check_choice,
-    check_count,
     check_dataframe,
-    check_geometry,
     check_int,
     check_int_sequence,
-    check_seed,
 )
 
-__all__ = ["BACKENDS", "check_n_jobs", "run_sweep", "seed_runs", "geometry_task", "geometry_sweep"]
+__all__ = ["BACKENDS", "check_n_jobs", "run_sweep", "seed_runs"]
 
 #: joblib backends a sweep may name; ``None`` keeps whatever ``joblib.parallel_config`` set.
 BACKENDS = ("loky", "threading", "sequential", "dask")
@@ -169,80 +161,3 @@ def seed_runs(df: pd.DataFrame, network: str, seeds, *, n_jobs: int | None = 1,
     tasks = [dict(df=df, network=network, seeds=[s], **kwargs) for s in seeds]
     parts = run_sweep(run_seeds, tasks, n_jobs=n_jobs, backend=backend)
     return [p[0] for p in parts] + [p[1] for p in parts]
-
-
-def geometry_task(geometry: TriceptGeometry, network: str, normalized: bool, seed: int,
-                  box: np.ndarray | None = None) -> dict:
-    """One cell of the geometry sweep: a network trained on one geometry's data set.
-
-    Parameters
-    ----------
-    geometry : TriceptGeometry
-    network : {"MLP", "RBF"}
-    normalized : bool
-        Train on [0, 1]-normalized data (``True``) or on real units.
-    seed : int
-        The dividerand split and, for the MLP, the initial weights.
-    box : ndarray, shape (n_box, 3), optional
-        Poses θ, ψ [rad], c [mm] over which to measure the largest error (normalized only).
-
-    Returns
-    -------
-    dict
-        ``test_mse`` in the network's units; ``box_max_mm``, the largest |error| [mm] over
-        ``box`` (``None`` without a box).
-    """
-    geometry = check_geometry(geometry)
-    network = check_choice(network, "network", ("MLP", "RBF"))
-    normalized = check_bool(normalized, "normalized")
-    seed = check_seed(seed)
-    if box is not None:
-        if not normalized:
-            raise ValueError("box is measured on normalized-data networks only: normalized=False")
-        box = check_poses(box, "box")
-    df = make_dataset(geometry)
-    result = (run_mlp if network == "MLP" else run_rbf)(df, normalized=normalized, seed=seed)
-    out = {"test_mse": result.test_mse, "box_max_mm": None}
-    if box is not None:
-        split = make_split(df, normalized=True, seed=seed)
-        pred = ScaledModel(result.model, split.x_scaler, split.y_scaler).predict(box)
-        out["box_max_mm"] = float(np.max(np.abs(pred - inverse_kinematics(box, geometry))))
-    return out
-
-
-def geometry_sweep(n_points: int = 7, seeds=(0, 1, 2), n_box: int = 5000, *,
-                   n_jobs: int | None = 1, backend: str | None = None) -> pd.DataFrame:
-    """:func:`~tricept_nb.sensitivity.geometry_sweep` (chapter 7) as independent tasks, one
-    per geometry, network, kind of data and seed, run on ``n_jobs`` workers.
-
-    Returns
-    -------
-    DataFrame, shape (n_points, 10)
-        The same frame as the serial ``sensitivity.geometry_sweep``, value for value.
-    """
-    n_points = check_count(n_points, "n_points", minimum=2, maximum=1000)
-    seeds = check_int_sequence(seeds, "seeds", minimum=0, max_length=1000)
-    n_box = check_count(n_box, "n_box")
-    box = random_workspace_poses(n_box, 7)  # the box of the serial sweep
-    geometries = interpolated_geometries(n_points)
-    keys, tasks = [], []
-    for gi, g in enumerate(geometries):
-        for normalized in (True, False):
-            for net in ("MLP", "RBF"):
-                for k, s in enumerate(seeds):
-                    keys.append((gi, net, normalized, k))
-                    tasks.append(dict(geometry=g, network=net, normalized=normalized, seed=s,
-                                      box=box if normalized and k == 0 else None))
-    cells = dict(zip(keys, run_sweep(geometry_task, tasks, n_jobs=n_jobs, backend=backend), strict=True))
-    rows = []
-    for gi, g in enumerate(geometries):
-        row = {"a [mm]": g.a, "b [mm]": g.b, "d [mm]": g.d, "angle effect [mm]": angle_dependence(g)}
-        for normalized in (True, False):
-            kind = "normalized" if normalized else "real"
-            for net in ("MLP", "RBF"):
-                mses = [cells[(gi, net, normalized, k)]["test_mse"] for k in range(len(seeds))]
-                row[f"{net} {kind}"] = float(np.median(mses))
-                if normalized:
-                    row[f"{net} box max |error| [mm]"] = cells[(gi, net, normalized, 0)]["box_max_mm"]
-        rows.append(row)
-    return pd.DataFrame(rows)

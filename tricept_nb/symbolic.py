@@ -355,8 +355,9 @@ def numeric_check(poses, geometries: dict):
     import numpy as np
     import pandas as pd
 
+    from .geometry import check_geometry
     from .kinematics import check_poses, inverse_kinematics
-    from .validation import ParameterTypeError, check_geometry
+    from .validation import ParameterTypeError
 
     x = check_poses(poses)
     if not isinstance(geometries, dict) or not geometries:

@@ -6,7 +6,7 @@ message starts with the parameter's name:
 - :class:`ParameterTypeError` (a ``TypeError`` that is also a ``ValueError``, so code that
   caught ``ValueError`` before keeps working) for a value of the wrong kind: a ``str``,
   ``bool``, ``complex`` or ``None`` where a number is expected, a preset name where a
-  :class:`~tricept_nb.TriceptGeometry` is;
+  geometry is;
 - ``ValueError`` for a value of the right kind outside its range: NaN or infinity, a negative
   count, an array of the wrong shape, a size above its cap.
 
@@ -21,6 +21,7 @@ import math
 import numbers
 import sys
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -33,7 +34,6 @@ __all__ = [
     "check_bool",
     "check_choice",
     "check_str",
-    "check_geometry",
     "check_random_state",
     "check_seed",
     "check_array",
@@ -41,11 +41,10 @@ __all__ = [
     "check_finite",
     "check_int_sequence",
     "check_real_sequence",
+    "check_choice_sequence",
     "check_dataframe",
+    "check_path",
     "check_estimator_params",
-    "check_results",
-    "LM_PARAMS",
-    "NEWRB_PARAMS",
 ]
 
 #: The most rows (poses, samples) any function of the package builds or accepts at once:
@@ -148,16 +147,6 @@ def check_choice(value, name: str, choices: Iterable):
     if not ok:
         raise ValueError(f"{name}={value!r} is not allowed; choose one of {choices}")
     return value
-
-
-def check_geometry(value, name: str = "geometry"):
-    """``value`` if it is a :class:`~tricept_nb.TriceptGeometry`; a preset name gets a hint."""
-    from .geometry import TriceptGeometry
-
-    if isinstance(value, TriceptGeometry):
-        return value
-    hint = (f"; for a preset use TriceptGeometry.preset({value!r})" if isinstance(value, str) else "")
-    raise ParameterTypeError(f"{name}={value!r} must be a TriceptGeometry, not {type(value).__name__}{hint}")
 
 
 def check_random_state(value, name: str = "random_state"):
@@ -301,6 +290,14 @@ def check_real_sequence(value, name: str, *, length: int | None = None, minimum:
                             exclusive_minimum=exclusive_minimum) for i, v in enumerate(value))
 
 
+def check_choice_sequence(value, name: str, choices: Iterable, *, max_length: int = 10_000) -> tuple:
+    """A non-empty list or tuple whose every item is one of ``choices`` (as :func:`check_choice`)."""
+    choices = tuple(choices)
+    if not isinstance(value, (list, tuple)) or not 1 <= len(value) <= max_length:
+        raise ParameterTypeError(f"{name}={value!r} must be a non-empty list drawn from {choices}")
+    return tuple(check_choice(v, f"{name}[{i}]", choices) for i, v in enumerate(value))
+
+
 def check_dataframe(value, name: str, columns: Sequence[str], *, max_rows: int = MAX_SAMPLES):
     """``value`` if it is a pandas DataFrame holding ``columns`` (by name) and 1 to
     ``max_rows`` rows."""
@@ -314,24 +311,6 @@ def check_dataframe(value, name: str, columns: Sequence[str], *, max_rows: int =
     if not 1 <= len(value) <= max_rows:
         raise ValueError(f"{name} has {len(value)} rows; between 1 and {max_rows} are allowed")
     return value
-
-
-#: Hyperparameters of :class:`~tricept_nb.mlp.LMRegressor` by kind: ``("int", cap)`` an
-#: integer up to ``cap``, ``"real"`` a finite real, ``"bool"``, ``"str"``, ``"random_state"``.
-#: Ranges are the estimator's own checks; these refuse the wrong kinds (strings, bools, NaN,
-#: complex) and sizes that would not fit in memory, before any range is compared.
-LM_PARAMS = {
-    "hidden_layer_size": ("int", 10_000), "max_epochs": ("int", 10_000_000), "max_fail": ("int", 10_000_000),
-    "goal": "real", "min_grad": "real", "mu": "real", "mu_dec": "real", "mu_inc": "real", "mu_max": "real",
-    "validation_fraction": "real", "normalize": "bool", "random_state": "random_state", "activation": "str",
-    "jacobian_scaling": "str",
-}
-
-#: Hyperparameters of :class:`~tricept_nb.rbf.NewRBRegressor`, as :data:`LM_PARAMS`.
-NEWRB_PARAMS = {
-    "spread": "real", "goal": "real", "tol": "real", "max_neurons": ("int", MAX_SAMPLES),
-    "group_repeats": "bool", "candidates": "str", "selection": "str", "solver": "str",
-}
 
 
 def check_estimator_params(estimator, kinds: dict) -> None:
@@ -354,16 +333,8 @@ def check_estimator_params(estimator, kinds: dict) -> None:
             check_random_state(value, name)
 
 
-_RESULT_FIELDS = ("network", "data", "seed", "train_mse", "test_mse", "model", "test_errors")
-
-
-def check_results(value, name: str = "results") -> list:
-    """A non-empty list of run results (:class:`tricept_nb.experiments.RunResult`: objects
-    with ``network``, ``data``, ``seed``, the MSEs, ``model`` and ``test_errors``)."""
-    if not isinstance(value, (list, tuple)) or not value:
-        raise ParameterTypeError(f"{name}={value!r:.80} must be a non-empty list of RunResult")
-    for i, r in enumerate(value):
-        missing = [f for f in _RESULT_FIELDS if not hasattr(r, f)]
-        if missing:
-            raise ParameterTypeError(f"{name}[{i}]={r!r:.60} is not a RunResult (no {missing[0]})")
-    return list(value)
+def check_path(value, name: str = "path") -> Path:
+    """``value`` as a :class:`~pathlib.Path` if it is a ``str`` or a ``Path``."""
+    if not isinstance(value, (str, Path)):
+        raise ParameterTypeError(f"{name}={value!r} must be a str or Path, not {type(value).__name__}")
+    return Path(value)

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-from .geometry import TriceptGeometry, check_passive_leg
+from .geometry import TriceptGeometry, check_geometry, check_passive_leg
 from .kinematics import inverse_kinematics
 from .paper import C_RANGE, PSI_RANGE, THETA_RANGE
-from .validation import check_geometry
 
 __all__ = ["mechanism_explorer"]
 
