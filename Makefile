@@ -8,11 +8,10 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 BUILD := build
 NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
-# The reproduction report reads the other chapters' results from the cache: it runs last, so
-# that it does not compute them a second time beside the chapters.
-REPORT := $(BUILD)/notebooks/10_report.ipynb
-EXECUTED := $(filter-out $(REPORT),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))) \
-  $(filter $(REPORT),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS)))
+# The chapters in book order; the reproduction report (15) reads the other chapters' results from
+# the cache, so it runs after them (it would otherwise compute them a second time beside them).
+REPORT := $(BUILD)/notebooks/15_report.ipynb
+EXECUTED := $(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))
 # Tiny matrices: a multithreaded BLAS is slower than one thread on two cores.
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
@@ -39,14 +38,14 @@ unit: install
 # Re-execute every notebook with papermill into build/notebooks, regenerating build/figures.
 # Two at a time. A notebook whose inputs (itself, the package, the pinned environment, the
 # figures its last run wrote) are those of its last successful run is not executed again
-# (tricept_nb.run --skip-unchanged); RERUN=1 executes every one.
+# (tricept_nb.pipeline.run --skip-unchanged); RERUN=1 executes every one.
 notebooks: install
 	@mkdir -p $(BUILD)/notebooks
 	@$(MAKE) --no-print-directory -j2 $(EXECUTED)
 
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
 	@echo "run $< -> $@"
-	@$(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
+	@$(BIN)/python -m tricept_nb.pipeline.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
 
 # The report after every other chapter (it reads their results).
@@ -109,7 +108,7 @@ test-book: notebooks
 
 test-html: install
 	@$(ONCE) outputs --input $(BUILD)/notebooks -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
-	$(BIN)/python -m tricept_nb.readme --check
+	$(BIN)/python -m tricept_nb.report.readme --check
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
 	@$(MAKE) --no-print-directory -j2 test-book-checks test-browser-check
 
@@ -151,7 +150,7 @@ variants: install
 
 # Rewrite the README's headline results from the report (the chapters' cached results).
 readme: install
-	$(BIN)/python -m tricept_nb.readme
+	$(BIN)/python -m tricept_nb.report.readme
 
 # JupyterLab on notebooks/ with the project's kernel, offline: lab/ holds its configuration (no
 # update check, no news, read-only extension manager). LAB_DIR and LAB_ARGS serve tests/lab_check.py.

@@ -4,7 +4,9 @@ baselines timed in the same process."""
 import json
 import sys
 
-from tricept_nb import TriceptGeometry, bench, data, experiments
+from tricept_nb import TriceptGeometry
+from tricept_nb.paper import data
+from tricept_nb.studies import bench, experiments
 
 
 def main() -> int:

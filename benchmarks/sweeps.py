@@ -1,4 +1,4 @@
-"""Serial against parallel sweeps: chapter 7's geometry sweep through tricept_nb.sweeps, run
+"""Serial against parallel sweeps: chapter 7's geometry sweep through tricept_nb.studies.sweeps, run
 serially, on two loky processes and on a two-worker Dask LocalCluster, in one process.
 
 ``python benchmarks/sweeps.py [n_points] [n_seeds]`` prints a markdown table of wall times (with
@@ -11,7 +11,7 @@ import time
 import pandas as pd
 from distributed import Client, LocalCluster
 
-from tricept_nb.sensitivity import geometry_sweep
+from tricept_nb.studies.sensitivity import geometry_sweep
 
 
 def main(n_points: int = 7, n_seeds: int = 3) -> int:

@@ -20,6 +20,7 @@ parts:
       - file: chapters/14_motion
   - caption: Verdict
     chapters:
-      - file: chapters/10_report
+      - file: chapters/15_report
       - file: references
+      - file: architecture
       - file: api

@@ -5,7 +5,8 @@ from pathlib import Path
 
 import pytest
 
-HTML = Path(__file__).resolve().parents[1] / "book" / "_build" / "html"
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "book" / "_build" / "html"
 PAGES = sorted(HTML.rglob("*.html"))
 REMOTE = re.compile(
     r"<(?:script|link|img|iframe|source|video|audio)\b[^>]*\b(?:src|href)=\"(?:https?:)?//", re.I
@@ -47,7 +48,7 @@ def test_intro_opens_with_the_verdicts():
     glance = html.index("The verdict at a glance")
     assert glance < html.index("What the paper claims")
     assert re.search(r'class="[^"]*sd-badge[^"]*"[^>]*>reproduced<', html)
-    assert 'href="chapters/10_report.html"' in html
+    assert 'href="chapters/15_report.html"' in html
 
 
 @pytest.mark.parametrize("page", sorted((HTML / "chapters").glob("*.html")), ids=lambda p: p.name)
@@ -59,9 +60,17 @@ def test_chapters_offer_their_notebook_and_hide_no_test_marker(page):
 
 def test_the_api_reference_documents_the_package():
     html = (HTML / "api.html").read_text(encoding="utf-8")
-    for name in ("tricept_nb.kinematics.inverse_kinematics", "tricept_nb.geometry.TriceptGeometry",
-                 "tricept_nb.book.markdown_table"):
+    for name in ("tricept_nb.robot.kinematics.inverse_kinematics", "tricept_nb.robot.geometry.TriceptGeometry",
+                 "tricept_nb.display.tables.markdown_table"):
         assert f'id="{name}"' in html, name
+    # Every public module of the package has its section (its module anchor).
+    package = ROOT / "tricept_nb"
+    for path in sorted(package.rglob("*.py")):
+        parts = path.relative_to(ROOT).with_suffix("").parts
+        if path.name == "__init__.py" or any(part.startswith("_") for part in parts):
+            continue
+        module = ".".join(parts)
+        assert f'id="module-{module}"' in html, f"the API page leaves out {module}"
 
 
 def test_the_data_set_and_figures_can_be_downloaded():

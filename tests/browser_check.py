@@ -313,7 +313,7 @@ def test_nothing_is_cut_off(seen, page):
 
 
 def test_the_verdicts_are_on_screen(seen):
-    report = seen["chapters/10_report.html"]["verdict"]
+    report = seen["chapters/15_report.html"]["verdict"]
     assert report is not None and report["cells"] > 50, report
     assert report["hidden"] == 0, report
 

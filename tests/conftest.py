@@ -11,7 +11,7 @@ settings.register_profile("deterministic", derandomize=True, database=None)
 settings.load_profile("deterministic")
 
 from tricept_nb import TriceptGeometry  # noqa: E402
-from tricept_nb.paper import C_RANGE, THETA_RANGE  # noqa: E402
+from tricept_nb.paper.printed import C_RANGE, THETA_RANGE  # noqa: E402
 
 
 @pytest.fixture(params=["paper_fit", "extremes_fit", "machine_size"])

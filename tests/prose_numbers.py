@@ -2,7 +2,7 @@
 
 A number in a chapter's Markdown (or a page of the book) must come from code: a myst-nb glue
 reference, or Markdown a cell generates. What may stay typed: numbers the paper prints
-(:mod:`tricept_nb.paper`), references to equations, figures, tables, sections and chapters,
+(:mod:`tricept_nb.paper.printed`), references to equations, figures, tables, sections and chapters,
 numbers inside math, code or links, and the entries of :data:`ALLOWED`, each with its reason.
 """
 
@@ -13,7 +13,7 @@ import math
 import re
 from pathlib import Path
 
-from tricept_nb import paper
+from tricept_nb.paper import printed as paper
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -30,6 +30,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from tricept_nb._moved import MOVED
+
 LIMIT_S = 3.0
 NAN, INF = float("nan"), float("inf")
 
@@ -66,7 +68,7 @@ def _frame(columns, data=None):
 
 
 def _dataset():
-    from tricept_nb.data import make_dataset
+    from tricept_nb.paper.data import make_dataset
 
     return make_dataset(_geometry(), n_samples=200)
 
@@ -129,8 +131,14 @@ class Case:
     limit: float = LIMIT_S  # seconds before a call counts as a hang
 
 
+#: The modules the cases name, by their short names.
+_WHERE = {old.split(".", 1)[1]: new for old, new in MOVED.items()} | {
+    "paper": "tricept_nb.paper.printed", "report": "tricept_nb.report.reproduction", "scaled": "tricept_nb.nets.scaled",
+    "workspace": "tricept_nb.paper.workspace", "timing": "tricept_nb.pipeline.timing"}
+
+
 def _m(module):
-    return importlib.import_module(f"tricept_nb.{module}")
+    return importlib.import_module(_WHERE.get(module, f"tricept_nb.{module}"))
 
 
 def _case(name, call, valid, bad, **kw):
@@ -149,10 +157,10 @@ def _fit(cls_path):
 
 def _scaled_models(X, Y):
     # Two tiny fitted networks wrapped as the speed functions take them.
-    from tricept_nb.mlp import LMRegressor
-    from tricept_nb.rbf import NewRBRegressor
-    from tricept_nb.scaled import ScaledModel
-    from tricept_nb.trajectory import minmax_scaler
+    from tricept_nb.nets.mlp import LMRegressor
+    from tricept_nb.nets.rbf import NewRBRegressor
+    from tricept_nb.nets.scaled import ScaledModel
+    from tricept_nb.paper.trajectory import minmax_scaler
 
     sx, sy = minmax_scaler(X), minmax_scaler(Y)
     x, y = sx.transform(X), sy.transform(Y)
@@ -468,7 +476,8 @@ def build_cases() -> list[Case]:
               skip="covered through the estimators' cases"),
         _case("experiments.check_results", lambda value: _m("experiments").check_results(value, "value"),
               {"value": None}, {"value": "results"}),
-        _case("validation.check_choice_sequence", lambda value: _m("validation").check_choice_sequence(value, "value", ("a", "b")),
+        _case("validation.check_choice_sequence",
+              lambda value: _m("validation").check_choice_sequence(value, "value", ("a", "b")),
               {"value": ["a"]}, {"value": "seeds"}),
         _case("notebook.declared_parameters", lambda path: _m("notebook").declared_parameters(path),
               {"path": "notebooks/01_kinematics.ipynb"}, {"path": "path"}, exact={"path": ["/nonexistent.ipynb"]},
@@ -709,7 +718,7 @@ NO_INPUT = {
     "report": {"chapter_results", "figure_manifest_markdown", "BADGES"},
     "paper": {"CITATION", "DOI", "N_SAMPLES", "THETA_RANGE", "PSI_RANGE", "C_RANGE", "WORKSPACE", "TABLE1",
               "TABLE2", "TABLE_COLUMNS", "TABLE_ROWS", "GOAL_ERROR", "MLP", "RBF", "ERROR_FRACTIONS"},
-    "paths": {"build_dir", "figures_dir", "data_dir"},
+    "paths": {"build_dir", "figures_dir", "data_dir", "PACKAGE_DIR", "ROOT"},
     "rbf": {"RADBAS_HALF", "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"},
     "mlp": {"JACOBIAN_SCALINGS", "MU_FLOOR", "LM_PARAMS", "DENSE_SUMMATIONS"},
     "validation": {"MAX_SAMPLES", "ParameterTypeError"},
@@ -853,7 +862,7 @@ def test_bad_input_gives_a_clear_error(case, kinds):
 
 @pytest.mark.parametrize("module", ("tricept_nb", *MODULES))
 def test_every_exported_name_is_covered(module):
-    mod = importlib.import_module(module if module == "tricept_nb" else f"tricept_nb.{module}")
+    mod = importlib.import_module(module) if module == "tricept_nb" else _m(module)
     covered = {c.name.split(".", 1)[1].split(".")[0] for c in _cases() if c.name.startswith(f"{module}.")}
     if module == "tricept_nb":
         covered = {c.name.split(".")[1] for c in _cases()}

@@ -7,8 +7,9 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
-from tricept_nb import TriceptGeometry, data, forward_kinematics, inverse_kinematics, trajectory
-from tricept_nb.geometry import check_geometry
+from tricept_nb import TriceptGeometry, forward_kinematics, inverse_kinematics
+from tricept_nb.paper import data, trajectory
+from tricept_nb.robot.geometry import check_geometry
 from tricept_nb.validation import MAX_SAMPLES, ParameterTypeError, check_array, check_count, check_int, check_real
 
 G = TriceptGeometry.machine_size()
@@ -122,9 +123,10 @@ def test_statistics_tables_read_dataframes_by_column_name():
 
 
 def test_speed_table_at_the_smallest_batch_chapter_6_allows():
-    from tricept_nb import scaled, speed
-    from tricept_nb.mlp import LMRegressor
-    from tricept_nb.rbf import NewRBRegressor
+    from tricept_nb.nets import scaled
+    from tricept_nb.nets.mlp import LMRegressor
+    from tricept_nb.nets.rbf import NewRBRegressor
+    from tricept_nb.studies import speed
 
     x = np.random.default_rng(1).uniform(0, 1, (30, 3))
     sx, sy = trajectory.minmax_scaler(x), trajectory.minmax_scaler(x**2)

@@ -47,7 +47,7 @@ VARIANTS = {
     "avx2-machine": {"NPY_DISABLE_CPU_FEATURES": "X86_V4 AVX512_ICL AVX512_SPR", "OPENBLAS_CORETYPE": "Haswell"},
 }
 OUT = ROOT / "build" / "variants"
-REPORT = "10_report"
+REPORT = "15_report"
 
 
 def _run(variant: str, notebook: Path, timeout: int) -> tuple[str, float, str]:
@@ -56,7 +56,8 @@ def _run(variant: str, notebook: Path, timeout: int) -> tuple[str, float, str]:
     env = {**os.environ, "TRICEPT_BUILD": str(folder), "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
            "MKL_NUM_THREADS": "1", **VARIANTS[variant]}
     t0 = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "tricept_nb.run", str(notebook), str(folder / "notebooks" / notebook.name),
+    output = folder / "notebooks" / notebook.name
+    proc = subprocess.run([sys.executable, "-m", "tricept_nb.pipeline.run", str(notebook), str(output),
                            "-k", "python3", "--timeout", str(timeout), "--skip-unchanged"],
                           env=env, cwd=ROOT, capture_output=True, text=True)
     err = "" if proc.returncode == 0 else (proc.stdout + proc.stderr).strip().splitlines()[-1:]

@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 
 import tricept_nb as tn
-from tricept_nb.mlp import LMRegressor
-from tricept_nb.rbf import NewRBRegressor
+from tricept_nb.nets.mlp import LMRegressor
+from tricept_nb.nets.rbf import NewRBRegressor
 
 assert Path(tn.__file__).resolve().is_relative_to(Path(sys.prefix).resolve()), tn.__file__
 for tool in ("ipywidgets", "papermill", "jupyterlab", "pytest"):

@@ -1,7 +1,28 @@
-"""tricept_nb: the reproducible companion to Ghasemi, Moradinezhad & Hosseini (2017)."""
+"""tricept_nb: the reproducible companion to Ghasemi, Moradinezhad & Hosseini (2017).
 
-from .geometry import PASSIVE_LEG_MODELS, PRESETS, TriceptGeometry, check_passive_leg
-from .kinematics import (
+The package is grouped in layers; a module imports only from its own layer's subpackage or
+from those below it (``tests/test_layers.py`` checks this on every run):
+
+====  ======================================  ==================================================
+ 0    :mod:`~tricept_nb.validation`           one set of input checks
+ 1    :mod:`~tricept_nb.text`,                numbers and lists as the book writes them;
+      :mod:`~tricept_nb.pipeline`             paths, cache, provenance, the notebook runner, timing
+ 2    :mod:`~tricept_nb.robot`,               the Tricept's geometry, kinematics, symbolic derivation;
+      :mod:`~tricept_nb.nets`                 the MLP (trainlm) and RBF (newrb) estimators
+ 3    :mod:`~tricept_nb.paper`                the printed numbers, verdicts, trajectory, data set, reconstruction
+ 4    :mod:`~tricept_nb.studies`              the chapters' experiments and studies
+ 5    :mod:`~tricept_nb.display`              figures, animation, widgets, book tables
+ 6    :mod:`~tricept_nb.report`               the reproduction report and the README block
+====  ======================================  ==================================================
+
+The names below are the package's front door: the robot (imported at once) and the estimators
+and the data set (imported when first used).
+"""
+
+from . import _moved
+from ._lazy import attach
+from .robot.geometry import PASSIVE_LEG_MODELS, PRESETS, TriceptGeometry, check_passive_leg
+from .robot.kinematics import (
     ANGLE_LIMIT,
     ForwardKinematicsResult,
     check_leg_lengths,
@@ -12,6 +33,8 @@ from .kinematics import (
     joint_positions,
     rotation_from_angles,
 )
+
+_moved.install()
 
 __all__ = [
     "ANGLE_LIMIT",
@@ -27,4 +50,21 @@ __all__ = [
     "jacobian",
     "joint_positions",
     "rotation_from_angles",
+    # imported when first used:
+    "LMRegressor",
+    "NewRBRegressor",
+    "make_dataset",
+    "paper_trajectory",
+    "read_dataset",
+    "write_dataset",
 ]
+_, __getattr__, _dir = attach(__name__, {
+    "nets.mlp": ["LMRegressor"],
+    "nets.rbf": ["NewRBRegressor"],
+    "paper.data": ["make_dataset", "read_dataset", "write_dataset"],
+    "paper.trajectory": ["paper_trajectory"],
+})
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_dir()))

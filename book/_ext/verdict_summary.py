@@ -1,8 +1,8 @@
 """``{verdict-summary}``: the reproduction report at a glance, for the intro page.
 
-The rows are read from what the report chapter displays (``chapters/10_report.ipynb``, executed
+The rows are read from what the report chapter displays (``chapters/15_report.ipynb``, executed
 by papermill): each Markdown table row that ends in a verdict badge. So the intro says exactly
-what the report says, without recomputing it, and ``tricept_nb.report.summary_markdown`` words
+what the report says, without recomputing it, and ``tricept_nb.report.reproduction.summary_markdown`` words
 the summary. A report without verdicts is a build error, not an empty summary.
 """
 
@@ -15,7 +15,7 @@ from pathlib import Path
 import pandas as pd
 from sphinx.util.docutils import SphinxDirective
 
-REPORT = "chapters/10_report.ipynb"
+REPORT = "chapters/15_report.ipynb"
 _ROW = re.compile(r"^\|\s*(?P<item>.+?)\s*\|.*\{bdg-[a-z]+\}`(?P<verdict>[^`]+)`\s*\|\s*$")
 _LINK = re.compile(r"^\[(?P<text>.+)\]\((?P<target>[^)]*)\)$")
 
@@ -39,7 +39,7 @@ class VerdictSummary(SphinxDirective):
     has_content = False
 
     def run(self):
-        from tricept_nb.report import summary_markdown
+        from tricept_nb.report.reproduction import summary_markdown
 
         path = Path(self.env.srcdir) / REPORT
         self.env.note_dependency(str(path))

@@ -1,0 +1,61 @@
+import numpy as np
+import pandas as pd
+import pytest
+
+from tricept_nb import text
+from tricept_nb.display import tables as book
+from tricept_nb.paper.printed import TABLE1
+
+
+@pytest.mark.parametrize("value, printed", [(470.2868, "470.2868"), (6649422.0, "6649422"), (-6e-4, "-6e-4"),
+                                            (0.0, "0"), (426.0, "426"), (1.6e-9, "1.6e-9"), ("26.86.7", "26.86.7")])
+def test_as_printed_writes_the_papers_numbers_as_printed(value, printed):
+    assert text.as_printed(value) == printed
+
+
+def test_markdown_table_has_no_index_one_format_per_column_and_dashes_for_missing():
+    t = pd.DataFrame({"name": ["a", "b|c"], "x [mm]": [1.23456, np.nan], "n": [3, 40], "tiny": [1e-12, 2.0]},
+                     index=[7, 8])
+    md = book.markdown_table(t, {"x [mm]": ".2f"}).splitlines()
+    assert md[0] == "| name | x [mm] | n | tiny |"
+    assert md[1] == "|---|---:|---:|---:|"
+    assert md[2] == "| a | 1.23 | 3 | 1.00e-12 |"
+    assert md[3] == "| b\\|c | — | 40 | 2.00e+00 |"
+
+
+def test_fixed_never_prints_negative_zero():
+    assert text.fixed(4)(-1e-12) == "0.0000"
+    assert text.fixed(2, sign=True)(-0.004) == "+0.00"
+
+
+def test_statistics_beside_printed_is_one_row_per_cell():
+    ours = pd.DataFrame({s: [float(TABLE1[r][s]) if r != "q3" or s != "variance" else 2684.3 for r in TABLE1]
+                         for s in ("min", "max", "mean", "median", "variance")}, index=list(TABLE1))
+    t = book.statistics_beside_printed(ours, TABLE1, {"c": "mm"})
+    assert len(t) == 30 and list(t.columns) == ["quantity", "statistic", "printed", "ours", "ours − printed"]
+    assert t.loc[10, "quantity"] == "c" and t.loc[14, "statistic"] == "variance [mm²]"
+    assert np.isnan(t.iloc[-1]["ours − printed"]) and t.iloc[-1]["printed"] == "26.86.7"
+
+
+def test_download_links_are_relative_to_the_chapters(tmp_path):
+    assert book.download_links([tmp_path / "d.csv"]).startswith("Download: {download}`d.csv <")
+    with pytest.raises(ValueError, match="labels"):
+        book.download_links([tmp_path / "d.csv"], ["a", "b"])
+
+
+def test_word_list_reads_as_prose():
+    assert text.word_list(["a"]) == "a"
+    assert text.word_list(["a", "b"]) == "a and b"
+    assert text.word_list(["a", "b", "c"], "or") == "a, b or c"
+    with pytest.raises(ValueError, match="at least one"):
+        text.word_list([])
+
+
+def test_rounding_level_prints_residuals_of_a_few_ulps_as_a_bound():
+    from tricept_nb.text import rounding_level
+
+    fmt = rounding_level(".3g")
+    assert fmt(2.27e-13) == fmt(1.14e-13) == "< 1e-09"
+    assert fmt(0.2639) == "0.264" and fmt(-3e-9) == "-3e-09"
+    with pytest.raises(ValueError, match="floor"):
+        rounding_level(".3g", floor=0)

@@ -1,0 +1,147 @@
+import json
+
+import nbformat
+import pytest
+
+from tricept_nb.pipeline.notebook import declared_parameters, run_notebook
+from tricept_nb.pipeline.run import main
+
+
+@pytest.fixture
+def tiny_notebook(tmp_path):
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("seed = 0\npreset = 'paper_fit'")
+    cell.metadata["tags"] = ["parameters"]
+    nb.cells = [cell, nbformat.v4.new_code_cell("print(seed)")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    path = tmp_path / "tiny.ipynb"
+    nbformat.write(nb, path)
+    return path
+
+
+def test_declared_parameters(tiny_notebook):
+    assert declared_parameters(tiny_notebook) == {"seed": "0", "preset": "'paper_fit'"}
+
+
+def test_unknown_parameter_is_refused(tiny_notebook, tmp_path):
+    with pytest.raises(ValueError, match=r"unknown parameter\(s\) \['sead'\].*declares \['preset', 'seed'\]"):
+        run_notebook(tiny_notebook, tmp_path / "out.ipynb", {"sead": 1})
+    assert not (tmp_path / "out.ipynb").exists()
+
+
+def test_cli_reports_unknown_parameter(tiny_notebook, tmp_path, capsys):
+    assert main([str(tiny_notebook), str(tmp_path / "o.ipynb"), "-p", "sead", "1"]) == 2
+    assert "unknown parameter(s) ['sead']" in capsys.readouterr().err
+
+
+def test_chapter_notebook_stops_on_a_bad_value(tmp_path):
+    from pathlib import Path
+
+    from tricept_nb.pipeline.notebook import ParameterError
+
+    nb = Path(__file__).resolve().parents[2] / "notebooks" / "01_kinematics.ipynb"
+    with pytest.raises(ParameterError, match="geometry_preset='nope' is not allowed") as info:
+        run_notebook(nb, tmp_path / "out.ipynb", {"geometry_preset": "nope"}, kernel_name="python3")
+    assert "\n" not in str(info.value)  # one line, not papermill's traceback
+
+
+def test_chapter_1_runs_at_the_smallest_n_check(tmp_path, monkeypatch):
+    # n_check = 1 used to fail: no pose with a small tilt left the maximum of an empty array.
+    from pathlib import Path
+
+    monkeypatch.setenv("TRICEPT_BUILD", str(tmp_path / "build"))
+    nb = Path(__file__).resolve().parents[2] / "notebooks" / "01_kinematics.ipynb"
+    run_notebook(nb, tmp_path / "out.ipynb", {"n_check": 1}, kernel_name="python3")
+    assert "no pose with a tilt below" in (tmp_path / "out.ipynb").read_text() or \
+        "for tilts below" in (tmp_path / "out.ipynb").read_text()
+
+
+def test_chapters_check_parameters_with_the_package_checks():
+    import numpy as np
+
+    from tricept_nb.validation import check_bool, check_choice, check_choice_sequence, check_int, check_int_sequence
+
+    # One set of checks, value first: what the chapters call in the cell after their parameters.
+    assert check_int_sequence((0, 2), "seeds", minimum=0) == (0, 2)
+    with pytest.raises(ValueError, match=r"seeds\[1\]=-1 is outside the allowed range \[0, inf\)"):
+        check_int_sequence([1, -1], "seeds", minimum=0)
+    with pytest.raises(TypeError, match=r"seeds\[1\]=2.0 must be an integer, not float"):
+        check_int_sequence([0, 2.0], "seeds", minimum=0)
+    assert check_choice_sequence(["a"], "g", ("a", "b")) == ("a",)
+    with pytest.raises(ValueError, match=r"g\[1\]='c' is not allowed"):
+        check_choice_sequence(["a", "c"], "g", ("a", "b"))
+    with pytest.raises(ValueError, match="must be a non-empty list drawn from"):
+        check_choice_sequence("a", "g", ("a", "b"))
+    with pytest.raises(ValueError, match="must be a non-empty list drawn from"):
+        check_choice_sequence([], "g", ("a", "b"))
+    assert type(check_int(np.int64(3), "seed", minimum=0)) is int
+    assert check_bool(np.bool_(True), "interactive") is True
+    for bad in (1, 0, "yes", None):
+        with pytest.raises(TypeError, match="interactive=.* must be True or False"):
+            check_bool(bad, "interactive")
+    with pytest.raises(ValueError, match="not allowed"):
+        check_choice(1, "interactive", (True, False))  # 1 == True, but is no bool
+    for bad in (float("nan"), float("inf"), "3", 1e300, 3.0):
+        with pytest.raises(TypeError, match="seed="):
+            check_int(bad, "seed", minimum=0, maximum=10)
+
+
+@pytest.fixture
+def checking_notebook(tmp_path):
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("seed = 0\nnap = 0")
+    cell.metadata["tags"] = ["parameters"]
+    nb.cells = [cell,
+                nbformat.v4.new_code_cell("from tricept_nb.validation import check_int\n"
+                                          "seed = check_int(seed, 'seed', minimum=0, maximum=10)"),
+                nbformat.v4.new_code_cell("import time\ntime.sleep(nap)\nprint(seed + 1)")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    path = tmp_path / "checking.ipynb"
+    nbformat.write(nb, path)
+    return path
+
+
+def test_cli_reports_a_failed_check_in_one_line(checking_notebook, tmp_path, capsys):
+    assert main([str(checking_notebook), str(tmp_path / "o.ipynb"), "-p", "seed", "-1"]) == 2
+    err = capsys.readouterr().err
+    assert err.strip().count("\n") == 0
+    assert "seed=-1 is outside the allowed range [0, 10]" in err
+
+
+def test_cli_stops_a_cell_that_runs_too_long(checking_notebook, tmp_path, capsys):
+    assert main([str(checking_notebook), str(tmp_path / "o.ipynb"), "-p", "nap", "60", "--timeout", "3"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.strip().count("\n") == 0
+
+
+def test_cli_skips_a_run_from_the_same_inputs(tiny_notebook, tmp_path, capsys, monkeypatch):
+    monkeypatch.setenv("TRICEPT_BUILD", str(tmp_path / "build"))
+    out = tmp_path / "o.ipynb"
+    args = [str(tiny_notebook), str(out), "-p", "seed", "3", "--skip-unchanged"]
+    assert main(args) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    stamp = tmp_path / "o.ipynb.inputs.json"
+    assert stamp.exists()
+    assert main(args) == 0
+    assert "unchanged: " in capsys.readouterr().out
+    # Another parameter value, an edited notebook, or a file the run wrote gone: executed again.
+    assert main(args[:4] + ["4", "--skip-unchanged"]) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    assert main(args) == 0
+    capsys.readouterr()
+    nb = nbformat.read(tiny_notebook, 4)
+    nb.cells[1].source = "print(seed + 1)"
+    nbformat.write(nb, tiny_notebook)
+    assert main(args) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    record = json.loads(stamp.read_text())
+    record["wrote"] = {str(tmp_path / "build" / "figures" / "gone.png"): "0" * 64}
+    stamp.write_text(json.dumps(record))
+    assert main(args) == 0
+    assert "unchanged" not in capsys.readouterr().out
+    # A failed run leaves no stamp behind.
+    nb.cells[1].source = "raise RuntimeError('no')"
+    nbformat.write(nb, tiny_notebook)
+    assert main(args) == 1
+    assert not stamp.exists()
+    assert main([str(tmp_path / "missing.ipynb"), str(out), "--skip-unchanged"]) == 2

@@ -1,0 +1,334 @@
+"""A radial basis function network grown one neuron at a time, as MATLAB's ``newrb``.
+
+``newrb`` (its inner function ``designrb``, Chen, Cowan & Grant's orthogonal least squares)
+takes every training sample as a candidate centre. Each step it scores every remaining
+candidate column ``P_j`` of the radbas design — deflated against the neurons chosen so far —
+by its squared cosine with each target,
+
+.. math::
+    e_{sj} = \\frac{(P_j^T d_s)^2}{(d_s^T d_s)(P_j^T P_j)}, \\qquad
+    j^* = \\arg\\max_j \\sum_s e_{sj}^2 \\quad (\\text{NaN} \\to 0,\\ \\text{first maximum}),
+
+adds the winner as a neuron, deflates every remaining candidate against it,
+``P ← P − w (wᵀP)/(wᵀw)``, and solves the linear output layer (with bias) ``t / [a1; 1]`` by
+MATLAB's rectangular backslash. It stops when the MSE falls below ``goal`` or after
+``max_neurons``. The radbas of a neuron is
+
+.. math::
+    \\rho(x) = \\exp\\!\\big(-(0.8326\\,\\lVert x - c\\rVert / \\text{spread})^2\\big)
+
+so it is 0.5 at a distance ``spread`` from its centre (Eq. (6) of the paper with
+``β = (0.8326/spread)²``). No input scaling: distances mix radians and millimetres as given.
+
+The default of :class:`NewRBRegressor` is that algorithm with no rule the toolbox lacks. Its
+results on a near-dependent design are set by rounding, so the alternatives a different
+implementation could have made are options: candidates restricted to distinct inputs (what
+exact arithmetic gives), a re-orthogonalized selection with a stated dependence tolerance, and
+the minimum-norm least squares instead of the basic solution.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+from scipy.spatial.distance import cdist
+from sklearn.utils.validation import check_is_fitted
+from threadpoolctl import threadpool_limits
+
+from ..validation import MAX_SAMPLES, check_array, check_choice, check_estimator_params, check_real
+from .base import MultiOutputRegressor, check_predict_data
+
+__all__ = ["NewRBRegressor", "radbas_design", "solve_output_layer", "RADBAS_HALF",
+           "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"]
+
+#: sqrt(−ln 0.5): radbas(RADBAS_HALF) = 0.5, MATLAB's bias factor 0.8326.
+RADBAS_HALF = float(np.sqrt(-np.log(0.5)))
+CANDIDATES = ("all", "distinct")
+SELECTIONS = ("toolbox", "stable")
+SOLVERS = ("qr", "lstsq")
+
+#: Hyperparameters of :class:`~tricept_nb.nets.rbf.NewRBRegressor`, as :data:`~tricept_nb.nets.mlp.LM_PARAMS`.
+NEWRB_PARAMS = {
+    "spread": "real", "goal": "real", "tol": "real", "max_neurons": ("int", MAX_SAMPLES),
+    "group_repeats": "bool", "candidates": "str", "selection": "str", "solver": "str",
+}
+
+
+def radbas_design(X: np.ndarray, centres: np.ndarray, spread: float) -> np.ndarray:
+    """Radbas outputs, shape (n_samples, n_centres): ``exp(−(0.8326·‖x − c‖/spread)²)``.
+
+    Distances from differences, as MATLAB's ``dist``: a sample's distance to itself is 0.
+    """
+    X, centres = check_array(X, "X"), check_array(centres, "centres")
+    if X.shape[1] != centres.shape[1]:
+        raise ValueError(f"centres have {centres.shape[1]} features but X has {X.shape[1]}")
+    spread = check_real(spread, "spread", minimum=0.0, exclusive_minimum=True)
+    return np.exp(-(cdist(X, centres) * (RADBAS_HALF / spread)) ** 2)
+
+
+def solve_output_layer(a: np.ndarray, t: np.ndarray, solver: str = "qr"
+                       ) -> tuple[np.ndarray, np.ndarray, int]:
+    """Output weights and bias with ``[a, 1] @ [W; b] ≈ t`` in least squares.
+
+    ``solver="qr"`` is MATLAB's rectangular backslash (``solvelin2``: ``t / [a1; ones]``):
+    QR with column pivoting, rank ``r`` = number of ``|R_ii| > max(m, n)·eps(|R_11|)``, and the
+    basic solution (the ``n − r`` trailing pivoted coefficients set to 0). ``solver="lstsq"``
+    is the minimum-norm solution by SVD (``numpy.linalg.lstsq``).
+
+    Parameters
+    ----------
+    a : ndarray, shape (n_samples, n_neurons)
+    t : ndarray, shape (n_samples, n_outputs)
+
+    Returns
+    -------
+    coef : ndarray, shape (n_neurons, n_outputs)
+    intercept : ndarray, shape (n_outputs,)
+    rank : int
+        The numerical rank the solver found for ``[a, 1]``.
+    """
+    a, t = check_array(a, "a"), check_array(t, "t")
+    if len(a) != len(t):
+        raise ValueError(f"a has {len(a)} rows but t has {len(t)}")
+    check_choice(solver, "solver", SOLVERS)
+    design = np.hstack([a, np.ones((a.shape[0], 1))])
+    if solver == "lstsq":
+        coef, _, rank, _ = np.linalg.lstsq(design, t, rcond=None)
+        return coef[:-1], coef[-1], int(rank)
+    q, r, piv = scipy.linalg.qr(design, mode="economic", pivoting=True)
+    diag = np.abs(np.diag(r))
+    rank = int(np.sum(diag > max(design.shape) * np.spacing(diag[0])))
+    coef = np.zeros((design.shape[1], t.shape[1]))
+    coef[piv[:rank]] = scipy.linalg.solve_triangular(r[:rank, :rank], q[:, :rank].T @ t)
+    return coef[:-1], coef[-1], rank
+
+
+class NewRBRegressor(MultiOutputRegressor):
+    """RBF network grown by orthogonal least squares, as MATLAB's ``newrb``.
+
+    Parameters
+    ----------
+    spread : float, default 1.0
+        Distance at which a neuron's output falls to 0.5 (MATLAB's meaning; default 1).
+    goal : float, default 0.0
+        Stop when the training MSE is below ``goal`` (MATLAB: ``MSE < goal``, tested from
+        the second neuron on).
+    max_neurons : int, default 20
+        The paper: at most 20.
+    candidates : {"all", "distinct"}, default "all"
+        ``"all"``: every training row is a candidate centre, repeated inputs included, as
+        ``newrb``. In floating point a repeat's deflated column is rounding noise whose
+        normalized score can rival the best one, so repeats get picked and add nothing.
+        ``"distinct"``: only the first row of each distinct input — what exact arithmetic
+        gives, where a repeat's deflated column is exactly 0 (score NaN → 0).
+    selection : {"toolbox", "stable"}, default "toolbox"
+        ``"toolbox"``: classical deflation ``P ← P − w (wᵀP)/(wᵀw)`` and the score above, no
+        tolerance. ``"stable"``: each new direction is re-orthogonalized against all chosen
+        ones (twice Gram–Schmidt) and normalized, and a candidate whose deflated norm is at
+        most ``tol`` times its original norm counts as dependent (score 0).
+    solver : {"qr", "lstsq"}, default "qr"
+        Output layer: MATLAB's backslash (pivoted QR, basic solution) or minimum-norm SVD
+        least squares; see :func:`solve_output_layer`.
+    tol : float, default 1e-12
+        Relative dependence tolerance of ``selection="stable"`` (unused by the toolbox).
+    group_repeats : bool, default True
+        Sum over the rows of a repeated input once, weighted by its count (fewer operations;
+        the same algorithm, rounded differently). ``False`` treats every row separately, as
+        a plain transcription does — slower where the inputs repeat.
+
+    Attributes
+    ----------
+    centres_ : ndarray, shape (n_neurons, n_features)
+        The training samples picked as centres, in order.
+    center_indices_ : ndarray of int
+        Their row numbers in the training data.
+    coef_ : ndarray, shape (n_neurons, n_outputs)
+    intercept_ : ndarray, shape (n_outputs,)
+    loss_curve_ : ndarray, shape (n_neurons,)
+        Training MSE after each neuron.
+    score_curve_ : ndarray, shape (n_neurons,)
+        The winning ``Σ_s e_sj²`` of each pick.
+    rank_curve_ : ndarray of int
+        Rank of the output-layer design ``[a1, 1]`` after each neuron, as the solver found it.
+    repeat_picks_ : int
+        Picks whose input equals an earlier centre's (they add nothing).
+    n_distinct_ : int
+        Distinct inputs among the training rows.
+    n_iter_ : int
+        Neurons used.
+    stop_reason_ : str
+        ``"goal"``, ``"max_neurons"``, ``"exhausted"`` (every candidate is a centre) or
+        ``"no_candidate"``: every remaining score is 0, nothing left adds anything. MATLAB
+        would then take the first remaining column; this estimator stops instead.
+    """
+
+    def __init__(self, spread=1.0, goal=0.0, max_neurons=20, candidates="all",
+                 selection="toolbox", solver="qr", tol=1e-12, group_repeats=True):
+        self.spread = spread
+        self.goal = goal
+        self.max_neurons = max_neurons
+        self.candidates = candidates
+        self.selection = selection
+        self.solver = solver
+        self.tol = tol
+        self.group_repeats = group_repeats
+
+    def _check_params(self) -> None:
+        check_estimator_params(self, NEWRB_PARAMS)
+
+        def positive(name, strict):
+            # Kind and finiteness are checked above; here only the sign.
+            v = getattr(self, name)
+            if not (v > 0 if strict else v >= 0):
+                raise ValueError(f"{name}={v!r} must be a finite number {'>' if strict else '>='} 0")
+
+        positive("spread", True)
+        positive("goal", False)
+        positive("tol", True)
+        mn = self.max_neurons
+        if isinstance(mn, (bool, np.bool_)) or not isinstance(mn, (int, np.integer)) or mn < 1:
+            raise ValueError(f"max_neurons={mn!r} must be an integer >= 1")
+        if not isinstance(self.group_repeats, (bool, np.bool_)):
+            raise ValueError(f"group_repeats={self.group_repeats!r} must be True or False")
+        for name, allowed in (("candidates", CANDIDATES), ("selection", SELECTIONS), ("solver", SOLVERS)):
+            if getattr(self, name) not in allowed:
+                raise ValueError(f"{name}={getattr(self, name)!r} must be one of {allowed}")
+
+    def fit(self, X, y):
+        """Grow the network on ``X`` (n_samples, n_features) and ``y``."""
+        self._check_params()
+        X, t = self._validate_fit_data(X, y)
+        with threadpool_limits(limits=1, user_api="blas"):
+            self._grow(X, t)
+        return self
+
+    def _grow(self, X: np.ndarray, t: np.ndarray) -> None:
+        # Repeated inputs (the paper's trajectory dwells) give identical rows of the candidate
+        # matrix P, and deflation keeps them identical: every sum over rows is a sum over
+        # distinct inputs weighted by their count (the same arithmetic, fewer operations).
+        # Identical candidate columns are one column with a count: when it is picked, its
+        # remaining copies stay in place and are deflated against it, as in the toolbox, where
+        # the copies are separate columns holding the same numbers.
+        _, first, inverse = np.unique(X, axis=0, return_index=True, return_inverse=True)
+        inverse = inverse.ravel()
+        self.n_distinct_ = int(len(first))
+        firsts = np.sort(first)  # each distinct input's first row, in row order
+        if self.group_repeats:
+            rows, members = X[firsts], np.argsort(np.argsort(first))[inverse]
+        else:  # every row its own row and column, as a plain transcription
+            rows, members = X, np.arange(len(X))
+        weight = np.bincount(members).astype(float)
+        if self.candidates == "all":
+            copies = weight.copy()
+        else:
+            copies = np.zeros(len(rows))
+            copies[members[firsts]] = 1.0
+        taken = np.zeros(len(rows), dtype=int)
+        t_sum = np.zeros((len(rows), t.shape[1]))
+        np.add.at(t_sum, members, t)
+        p = np.asfortranarray(radbas_design(rows, rows, self.spread))
+        pp, pd_ = _column_stats(p, weight, t_sum)
+        norms2 = pp.copy()  # |A_j|², for the stable tolerance
+        dd = np.sum(t * t, axis=0)
+        stable = self.selection == "stable"
+        basis = np.empty((len(rows), 0))
+        used: list[int] = []
+        losses, scores, ranks, path = [], [], [], []
+        stop = "max_neurons"
+        for _ in range(min(self.max_neurons, int(copies.sum()))):
+            with np.errstate(divide="ignore", invalid="ignore"):
+                e = pd_**2 / (pp[:, np.newaxis] * dd[np.newaxis, :])
+            if stable:
+                e[pp <= self.tol**2 * norms2] = 0.0
+            score = np.sum(np.nan_to_num(e, nan=0.0) ** 2, axis=1)
+            score[copies == 0] = -np.inf
+            pick = int(np.argmax(score))
+            if not score[pick] > 0:
+                stop = "no_candidate"
+                break
+            copies[pick] -= 1
+            w = p[:, pick].copy()
+            if stable:
+                for _ in range(2):
+                    w -= basis @ (basis.T @ (weight * w))
+                w /= np.sqrt(weight @ (w * w))
+                basis = np.hstack([basis, w[:, np.newaxis]])
+            # The candidate's training row: for a copy, the next row holding the same input.
+            taken[pick] += 1
+            used.append(int(np.flatnonzero(members == pick)[taken[pick] - 1]))
+            scores.append(float(score[pick]))
+            pp, pd_ = _deflate(p, w, weight, t_sum)
+            design = radbas_design(X, X[used], self.spread)
+            coef, intercept, rank = solve_output_layer(design, t, self.solver)
+            path.append((coef, intercept))
+            losses.append(float(np.mean((t - (design @ coef + intercept)) ** 2)))
+            ranks.append(rank)
+            # designrb tests the goal from the second neuron on.
+            if len(used) > 1 and losses[-1] < self.goal:
+                stop = "goal"
+                break
+            if not copies.any():
+                stop = "exhausted"
+                break
+        if not used:
+            raise ValueError("no candidate centre explains any of the targets (all scores are 0): "
+                             "are the targets all zero?")
+        self.center_indices_ = np.array(used)
+        self.centres_ = X[used].copy()
+        self.coef_, self.intercept_ = coef, intercept
+        self.loss_curve_ = np.array(losses)
+        self.score_curve_ = np.array(scores)
+        self.rank_curve_ = np.array(ranks)
+        self._path = path
+        self.repeat_picks_ = int(len(used) - np.unique(inverse[self.center_indices_]).size)
+        self.n_iter_ = len(used)
+        self.stop_reason_ = stop
+
+    def predict(self, X):
+        """Network outputs for ``X``."""
+        check_is_fitted(self, "coef_")
+        X = check_predict_data(self, X)
+        y = radbas_design(X, self.centres_, self.spread) @ self.coef_ + self.intercept_
+        return self._output(y)
+
+    def staged_predict(self, X):
+        """Outputs for ``X`` of the network after each neuron, as it was grown (a generator)."""
+        check_is_fitted(self, "coef_")
+        X = check_predict_data(self, X)
+        a = radbas_design(X, self.centres_, self.spread)
+        for k, (coef, intercept) in enumerate(self._path, start=1):
+            yield self._output(a[:, :k] @ coef + intercept)
+
+
+_BLOCK = 32  # candidate columns per pass: a block of P stays in cache between the steps
+
+
+def _column_stats(p: np.ndarray, weight: np.ndarray, t_sum: np.ndarray, squares: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    # PP_j = Σ_i P_ij² and (Pᵀd)_js = Σ_i P_ij t_is over all rows, from the distinct rows;
+    # ``squares``: a buffer of p's shape for P², if one is at hand.
+    return np.multiply(p, p, out=squares).T @ weight, p.T @ t_sum
+
+
+def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray]:
+    # designrb: P ← P − w (wᵀP)/(wᵀw), in place, block by block, and the new PP and Pᵀd
+    # from the same pass over the block.
+    ww = w @ (weight * w)
+    wm = weight * w
+    n = p.shape[1]
+    pp = np.empty(n)
+    pd_ = np.empty((n, t_sum.shape[1]))
+    product = np.empty((p.shape[0], min(_BLOCK, n)), order="F")
+    for lo in range(0, n, _BLOCK):
+        block = p[:, lo:lo + _BLOCK]
+        a = (wm @ block) / ww
+        # MATLAB's ``P - wj * a`` forms the product, rounded, then subtracts. A fused
+        # multiply-add (BLAS dger) rounds once instead: a copy of the picked column then
+        # deflates to an exact multiple of it, keeps its score and is picked again and again.
+        wa = product[:, :block.shape[1]]
+        np.multiply(w[:, np.newaxis], a[np.newaxis, :], out=wa)
+        np.subtract(block, wa, out=block)
+        pp[lo:lo + _BLOCK], pd_[lo:lo + _BLOCK] = _column_stats(block, weight, t_sum, squares=wa)
+    return pp, pd_
+
