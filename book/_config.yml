@@ -48,7 +48,7 @@ sphinx:
     numpydoc_xref_param_type: false
     # Types from other libraries have no page in this book (it links to nothing online).
     nitpick_ignore_regex:
-      - ["py:(class|func|data|obj)", "(numpy|np|pandas|pd|sympy|matplotlib|pathlib|collections|sklearn|scipy)\\..*"]
+      - ["py:(class|func|data|obj)", "(numpy|np|pandas|pd|sympy|matplotlib|pathlib|collections|sklearn|scipy|dask|distributed|joblib)\\..*"]
     html_show_copyright: false
     html_context:
       # Unset, the theme logs "Got invalid theme mode" on a reader's first page; light keeps

@@ -315,7 +315,7 @@ def check_dataframe(value, name: str, columns: Sequence[str], *, max_rows: int =
 
 def check_estimator_params(estimator, kinds: dict) -> None:
     """Check the kind of each hyperparameter of ``estimator`` named in ``kinds`` (see
-    :data:`LM_PARAMS`); parameters the estimator does not have are skipped."""
+    :data:`~tricept_nb.nets.mlp.LM_PARAMS`); parameters the estimator does not have are skipped."""
     params = estimator.get_params(deep=False)
     for name, kind in kinds.items():
         if name not in params:

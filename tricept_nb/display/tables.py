@@ -3,7 +3,7 @@ printed, links to download what a chapter wrote.
 
 The chapters display their tables through :func:`markdown_table` rather than pandas' HTML: no
 index column, one number format per column (chosen from the column's values unless given),
-missing values as a dash, numbers right-aligned. :func:`as_printed` writes a number of the
+missing values as a dash, numbers right-aligned. :func:`~tricept_nb.text.as_printed` writes a number of the
 paper the way the paper prints it; :func:`download_links` offers a chapter's data and figures.
 """
 
@@ -46,7 +46,7 @@ def markdown_table(table: pd.DataFrame, formats: dict | None = None) -> str:
         Flat column names; a column's unit belongs in its name (``"a [mm]"``).
     formats : dict, optional
         Column name → a format spec (``".3f"``) or a callable; other numeric columns get
-        :func:`column_format` of their values.
+        :func:`~tricept_nb.text.column_format` of their values.
 
     Returns
     -------

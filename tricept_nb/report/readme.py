@@ -72,7 +72,7 @@ def headline_markdown(results: dict | None = None) -> str:
 
 
 def replace_block(text: str, block: str) -> str:
-    """``text`` with the lines between :data:`BEGIN` and :data:`END` replaced by ``block``."""
+    """``text`` with the lines between ``BEGIN`` and ``END`` replaced by ``block``."""
     for name, value in (("text", text), ("block", block)):
         if not isinstance(value, str):
             raise TypeError(f"{name}={value!r:.60} must be a str")

@@ -159,7 +159,7 @@ def learning_curves(geometry_preset: str, hidden=(5, 10, 20), mlp_samples=(500, 
     Parameters
     ----------
     geometry_preset : str
-        One of :data:`tricept_nb.PRESETS`.
+        One of :data:`~tricept_nb.robot.geometry.PRESETS`.
     hidden : sequence of int
         Hidden neurons of the MLPs.
     mlp_samples, rbf_samples : sequence of int
