@@ -155,3 +155,36 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
         if v not in index:
             visit(v)
     return out
+
+
+def write_exports(package: Path) -> list[Path]:
+    """Rewrite the export lists of each subpackage's ``__init__`` from its modules' ``__all__``
+    (``python tests/layers.py --write-exports``): the lists ``test_layers`` checks."""
+    import re
+    import textwrap
+
+    changed = []
+    for init in sorted(package.glob("*/__init__.py")):
+        exports = {}
+        for path in sorted(init.parent.glob("*.py")):
+            if path.name == "__init__.py" or path.name.startswith("_") or (init.parent.name, path.stem) == ("pipeline", "run"):
+                continue
+            for node in ast.parse(path.read_text()).body:
+                if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "__all__" for t in node.targets):
+                    exports[path.stem] = sorted(ast.literal_eval(node.value))
+        body = "".join(f'    "{m}": [\n' + "".join(f"        {w}\n" for w in textwrap.wrap(
+            ", ".join(f'"{n}"' for n in names), 110)) + "    ],\n" for m, names in exports.items())
+        text = init.read_text()
+        new = re.sub(r"(attach\(__name__, \{\n).*?(\}\)\n)", lambda m: m.group(1) + body + m.group(2), text, flags=re.S)
+        if new != text:
+            init.write_text(new)
+            changed.append(init)
+    return changed
+
+
+if __name__ == "__main__":
+    import sys
+
+    if sys.argv[1:] == ["--write-exports"]:
+        for path in write_exports(Path(__file__).resolve().parents[1] / "tricept_nb"):
+            print("rewrote", path)

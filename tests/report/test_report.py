@@ -119,13 +119,57 @@ def test_rbf_rows_state_the_distribution_and_its_verdict():
     real = rows["RBF MSE, real data, 14 neurons"]
     assert real["verdict"] == report.DIFFERS and "20 runs (2 seeds × 10 row orders)" in real["companion"]
     assert "lies below that band, below 20 of the 20 runs" in real["companion"]
-    assert "outside the band of every one of the 5 newrb variants" in real["companion"]
+    assert "no band of the 5 newrb variants reproduces it" in real["companion"]
     assert rows["RBF MSE, normalized data, 20 neurons"]["verdict"] == report.DIFFERS
     plateau = rows["RBF plateau, Section 4.3"]
     assert plateau["verdict"] == report.REPRODUCED and "flat (less than 10% lower) in 20 of them" in plateau["companion"]
-    rows = {r["item"]: r for r in report.rbf_rows(_study(1.0, 18))}
+    rows = {r["item"]: r for r in report.rbf_rows(_study(1.0, 1))}
     real = rows["RBF MSE, real data, 14 neurons"]
     assert real["verdict"] == report.REPRODUCED and "lies inside that band" in real["companion"]
+    # One run of 20 flat is 5 %: one run of ours could have shown the paper's plateau.
     plateau = rows["RBF plateau, Section 4.3"]
-    assert plateau["verdict"] == report.DIFFERS and "in 18 of them, under 95 %" in plateau["companion"]
+    assert plateau["verdict"] == report.REPRODUCED and "in 1 of them" in plateau["companion"]
+    plateau = {r["item"]: r for r in report.rbf_rows(_study(1.0, 0))}["RBF plateau, Section 4.3"]
+    assert plateau["verdict"] == report.DIFFERS and "in 0 of them" in plateau["companion"]
     assert report.toolbox_repeats({"rounding": _study(1.0, 0)}) == (0, 3)
+
+
+def _synthetic_rows():
+    from tricept_nb import TriceptGeometry
+    from tricept_nb.paper.data import make_dataset
+
+    curves = pd.DataFrame([{"network": "MLP", "size": 5, "samples": 500, "max |error| [mm]": 0.09}])
+    res = {"learning": {"paper_fit": curves},
+           "conditioning": {"paper_fit": {"per_pose": pd.DataFrame({"κ": [5.0, 9.8]}),
+                                          "correlations": {"MLP pose error [mm]": 0.5}}}}
+    return (report.equation_rows() + report.table_rows(make_dataset(TriceptGeometry.paper_fit()))
+            + report.rbf_rows(_study(5.0, 20)) + report.beyond_rows(res))
+
+
+def test_every_row_carries_evidence_and_the_rule_chooses_its_verdict():
+    from tricept_nb.paper import verdicts
+
+    rows = _synthetic_rows()
+    for row in rows:
+        assert row["evidence"]["kind"] in verdicts.KINDS, row["item"]
+        assert row["verdict"] == verdicts.judge(row["evidence"]), row["item"]
+    kinds = {r["evidence"]["kind"] for r in rows}
+    assert {"definition", "fitted", "erratum", "untestable", "claim", "value", "band", "share"} <= kinds
+    by_item = {r["item"]: r["verdict"] for r in rows}
+    # Definitions are used as stated, the cells the reconstruction was fitted to matched by it.
+    assert by_item["Eq. (3)"] == verdicts.USED
+    assert by_item["Table 1, q1 min"] == by_item["Table 1, theta mean"] == verdicts.MATCHED
+    assert by_item["Table 2, q3 max"] == verdicts.MATCHED
+    assert by_item["Table 1, q1 median"] != verdicts.MATCHED
+
+
+def test_the_headline_table_is_the_reports_rows():
+    rows = [{"item": key if key.endswith(")") or "MSE" in key else key + ", x", "paper": "p", "companion": "long",
+             "short": f"short {k}", "verdict": "differs", "evidence": {"kind": "claim", "holds": False}}
+            for k, key in enumerate(report.HEADLINE)]
+    table = report.headline_table(rows)
+    assert list(table.columns) == ["item", "paper", "ours", "verdict"]
+    assert len(table) == len(report.HEADLINE) and table["ours"].tolist()[0] == "short 0"
+    with pytest.raises(ValueError, match="no row for the headline claim"):
+        report.headline_table(rows[1:])
+    assert "Which MSE: the training MSE for both networks" in report.rule_markdown()

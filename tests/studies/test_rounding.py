@@ -6,7 +6,7 @@ from numpy.testing import assert_array_equal
 from tricept_nb import TriceptGeometry
 from tricept_nb.nets.rbf import NewRBRegressor
 from tricept_nb.paper.data import make_dataset
-from tricept_nb.paper.verdicts import DIFFERS, REPRODUCED
+from tricept_nb.paper.verdicts import DIFFERS, NOT_TESTABLE, REPRODUCED
 from tricept_nb.studies import experiments as ex
 from tricept_nb.studies import rounding
 
@@ -75,12 +75,14 @@ def test_paper_side_on_both_sides_of_each_quantile():
         rounding.paper_side(1.0, v, (0.9, 0.1))
 
 
-def test_side_verdict_uses_the_verdict_words():
-    assert rounding.side_verdict("inside") == REPRODUCED
-    assert rounding.side_verdict("at the edge") == REPRODUCED
-    assert rounding.side_verdict("below") == DIFFERS and rounding.side_verdict("above") == DIFFERS
+def test_side_verdict_is_the_reports_rule():
+    assert rounding.side_verdict("inside", 1.0, 2.0) == REPRODUCED
+    assert rounding.side_verdict("at the edge", 1.0, 2.0) == REPRODUCED
+    assert rounding.side_verdict("below", 1.0, 2.0) == DIFFERS and rounding.side_verdict("above", 1.0, 2.0) == DIFFERS
+    # Inside a band wider than a factor 10, one run cannot be told from another.
+    assert rounding.side_verdict("inside", 1e-6, 1e-3) == NOT_TESTABLE
     with pytest.raises(ValueError, match="side="):
-        rounding.side_verdict("near")
+        rounding.side_verdict("near", 1.0, 2.0)
 
 
 def _runs(values_by_variant, data="real", neurons=14):
@@ -103,15 +105,18 @@ def test_distribution_table_counts_runs_on_each_side_of_the_paper():
     assert st["runs above paper"] == 100 and st["paper lies"] == "below"
     assert tb["min"] <= tb["5%"] <= tb["median"] <= tb["95%"] <= tb["max"]
     assert tb["repeat picks (max)"] == 2
-    inside = rounding.distribution_table(_runs({"toolbox": paper * np.linspace(0.1, 10, 100)})).iloc[0]
+    inside = rounding.distribution_table(_runs({"toolbox": paper * np.linspace(0.5, 2, 100)})).iloc[0]
     assert inside["paper lies"] == "inside" and inside["verdict"] == REPRODUCED
+    # Inside a band wider than a factor 10: our runs cannot tell the paper's value apart.
+    wide = rounding.distribution_table(_runs({"toolbox": paper * np.linspace(0.1, 10, 100)})).iloc[0]
+    assert wide["paper lies"] == "inside" and wide["verdict"] == NOT_TESTABLE
 
 
 def test_distribution_sentence_is_generated_whole_for_each_side():
     paper = rounding._PAPER_MSE["real"]
-    for factor, side, verdict in ((3.0, "below the band", DIFFERS), (0.1, "above the band", DIFFERS),
-                                  (1.0, "inside the band", REPRODUCED)):
-        values = paper * factor * np.linspace(0.2, 5, 100)
+    for factor, side, verdict, span in ((3.0, "below the band", DIFFERS, 5), (0.1, "above the band", DIFFERS, 5),
+                                        (1.0, "inside the band", REPRODUCED, 2), (1.0, "inside the band", NOT_TESTABLE, 5)):
+        values = paper * factor * np.linspace(1 / span, span, 100)
         row = rounding.distribution_table(_runs({"toolbox": values})).iloc[0]
         s = rounding.distribution_sentence(row, draws="10 seeds × 10 row orders")
         assert s.startswith("Real data, 14 neurons, toolbox: median") and "(10 seeds × 10 row orders)" in s
@@ -125,25 +130,18 @@ def test_distribution_sentence_is_generated_whole_for_each_side():
 
 def test_plateau_sentence_on_both_sides_of_the_share():
     base = _runs({"toolbox": np.ones(100)}, neurons=14)
-    for flat, verdict in ((95, REPRODUCED), (94, DIFFERS), (6, DIFFERS), (5, DIFFERS)):
+    for flat, verdict in ((95, REPRODUCED), (6, REPRODUCED), (5, REPRODUCED), (4, DIFFERS), (0, DIFFERS)):
         at20 = np.where(np.arange(100) < flat, 0.95, 0.5)
         runs = pd.concat([base, _runs({"toolbox": at20}, neurons=20)])
         row = rounding.plateau_distribution(runs).iloc[0]
         assert row["flat runs"] == flat and row["runs"] == 100
         s = rounding.plateau_sentence(row)
         assert f"in {flat} of 100 runs" in s and s.endswith(f'Verdict on "no change": **{verdict}**.')
-        assert ("is not a property of the algorithm" in s) == (flat <= 94)
-        assert ("plateau is a property of the algorithm" in s) == (flat >= 95)
-    # Below the threshold the words do not depend on how far below (no second line to cross).
-    texts = set()
-    for flat in (4, 6):
-        at20 = np.where(np.arange(100) < flat, 0.95, 0.5)
-        row = rounding.plateau_distribution(pd.concat([base, _runs({"toolbox": at20}, neurons=20)])).iloc[0]
-        texts.add(rounding.plateau_sentence(row).split(" runs, ", 1)[1])
-    assert len(texts) == 1
-    with pytest.raises(ValueError, match="after=14"):
-        rounding.plateau_distribution(base[base.neurons == 14].assign(neurons=13))
-
+        assert ("one run could have shown the paper's plateau" in s) == (flat >= 5)
+        assert ("one run would hardly show the paper's plateau" in s) == (flat < 5)
+    # Another variant's sentence gives its count, not a verdict.
+    row = rounding.plateau_distribution(runs).iloc[0].to_dict() | {"variant": "stable selection"}
+    assert rounding.plateau_sentence(row).endswith("in 0 of 100 runs.")
 
 def test_seed_spread_separates_rounding_from_the_split():
     rows = [{"data": "real", "seed": s, "draw": d, "variant": "toolbox", "neurons": 14,

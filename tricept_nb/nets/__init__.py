@@ -5,7 +5,9 @@ trained on normalized data wrapped to take poses in mm. Imports only the bottom 
 from .._lazy import attach
 
 __all__, __getattr__, __dir__ = attach(__name__, {
-    "base": ["MultiOutputRegressor", "check_fit_data", "check_predict_data"],
+    "base": [
+        "MultiOutputRegressor", "check_fit_data", "check_predict_data"
+    ],
     "mlp": [
         "DENSE_SUMMATIONS", "DenseLMRegressor", "JACOBIAN_SCALINGS", "LMRegressor", "LM_PARAMS", "MU_FLOOR",
         "nguyen_widrow"

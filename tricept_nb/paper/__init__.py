@@ -24,7 +24,8 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "printed_table_flags", "statistics_table"
     ],
     "verdicts": [
-        "DIFFERS", "NOT_TESTABLE", "REPRODUCED", "VERDICTS", "WRONG", "check_verdict", "claim_verdict"
+        "BAND", "DIFFERS", "KINDS", "MATCHED", "MAX_BAND_RATIO", "NOT_TESTABLE", "REPRODUCED", "RULE", "USED",
+        "VERDICTS", "WRONG", "band_side", "band_verdict", "check_verdict", "claim_verdict", "judge"
     ],
     "workspace": [
         "random_workspace_poses"

@@ -15,6 +15,8 @@ import re
 import sys
 from pathlib import Path
 
+import pandas as pd
+
 from ..paper.printed import RBF
 from ..paper.verdicts import VERDICTS
 from ..pipeline.paths import ROOT
@@ -34,23 +36,22 @@ def headline_markdown(results: dict | None = None) -> str:
     from . import reproduction as report
 
     res = report.chapter_results() if results is None else results
-    table = report.reproduction_table(res)
+    rows = report.report_rows(res)
+    table = pd.DataFrame(rows, columns=["item", "paper", "companion", "verdict"])
     counts = table["verdict"].value_counts()
     verdicts = ", ".join(f"{int(counts.get(v, 0))} {v}" for v in VERDICTS)
     errata = symbolic.errata()
     lines = [
         f"- **Verdicts.** {len(table)} items of the paper checked (equations, table cells, figures, numbers, "
-        f"claims): {verdicts}.",
+        f"claims, the speed claims measured on this machine), each by one rule: {verdicts}.",
         f"- **Equations.** {len(errata)} errata: " + "; ".join(f"{e.equation}, {e.term}" for e in errata)
         + " (chapter 1, each printed form beside the derived one).",
     ]
     ranges = report.network_ranges(res)
-    parts = [f"MLP {r['data']} test MSE {r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']})"
-             for r in ranges if r["network"] == "MLP"]
-    # newrb's MSE is decided by rounding: its 5–95 % band over seeds × row orders.
-    parts += [f"RBF {r['data']} training MSE at {r['neurons']} neurons, 5–95 % of {r['runs']} runs "
-              f"{r['lo']:.2g} – {r['hi']:.2g} (paper {r['paper']:g}, {r['side']} the band; lower than {r['above']} of the runs)"
-              for r in ranges if r["network"] == "RBF"]
+    headline = report.headline_table(rows)
+    mses = headline[headline["item"].str.contains(" MSE, ")]
+    # newrb's MSE is decided by rounding, the MLP's by seed and scaling: each a band of our runs.
+    parts = [f"{r.item}: {report.MSE_USED}, {r.ours} — paper {r.paper}, {r.verdict}" for r in mses.itertuples()]
     fewest, most = report.toolbox_repeats(res)
     n_seeds = len({r.seed for r in res["mlp"]})
     draws = next(r["draws"] for r in ranges if r["network"] == "RBF")
@@ -66,8 +67,7 @@ def headline_markdown(results: dict | None = None) -> str:
     lines.append(f"- **Geometry.** The paper states no dimensions; fitted to Table 1's leg extremes, the best "
                  f"residual is {best:.2g} mm, and only a near-point platform (a = {g.a:.2g} mm, b = {g.b:.4g} mm, "
                  f"d = {g.d:.2g} mm) also matches Table 1's means (chapter 2).")
-    lines.append("- The full list, generated, with the speed claims measured on this machine: the book's "
-                 "*Reproduction report*.")
+    lines.append("- The full list, generated, with the verdict rule: the book's *Reproduction report*.")
     return "\n".join(lines) + "\n"
 
 

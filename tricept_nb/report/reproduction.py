@@ -18,7 +18,20 @@ from ..paper import trajectory
 from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
 from ..paper.printed import GOAL_ERROR, MLP, N_SAMPLES, RBF, TABLE1, TABLE2, TABLE_COLUMNS, TABLE_ROWS
 from ..paper.reconstruction import fit_geometry
-from ..paper.verdicts import DIFFERS, NOT_TESTABLE, REPRODUCED, WRONG, check_verdict, claim_verdict
+from ..paper.verdicts import (
+    BAND,
+    DIFFERS,
+    MATCHED,
+    NOT_TESTABLE,
+    REPRODUCED,
+    RULE,
+    USED,
+    VERDICTS,
+    WRONG,
+    band_side,
+    check_verdict,
+    judge,
+)
 from ..pipeline.cache import cached
 from ..pipeline.provenance import read_manifest
 from ..pipeline.timing import best_time
@@ -26,13 +39,15 @@ from ..robot import symbolic
 from ..robot.geometry import TriceptGeometry
 from ..studies import experiments as ex
 from ..studies import rounding
+from ..studies.forward import MACHINING_ACCURACY_MM
 from ..studies.learning import reach_phrase
 from ..text import as_printed
 from ..validation import check_dataframe
 
 __all__ = ["chapter_results", "reproduction_table", "timing_table", "figure_manifest_markdown", "to_markdown",
            "BADGES", "badge", "section_of", "verdict_counts", "summary_markdown", "equation_rows", "table_rows",
-           "network_ranges", "toolbox_repeats", "rbf_rows", "beyond_rows"]
+           "network_ranges", "toolbox_repeats", "rbf_rows", "beyond_rows", "report_rows", "headline_table",
+           "rule_markdown", "HEADLINE", "FITTED_CELLS", "MSE_USED", "SUMMARY_GROUPS", "BREAKPOINT_EPOCHS"]
 
 SEEDS = [0, 1, 2, 3, 4]
 
@@ -79,6 +94,13 @@ def _g(x) -> str:
     return as_printed(x) if isinstance(x, (int, float, np.integer, np.floating)) else str(x)
 
 
+def _judged(rows: list[dict]) -> list[dict]:
+    # Every row's verdict, by the one rule from its evidence.
+    for row in rows:
+        row["verdict"] = judge(row["evidence"])
+    return rows
+
+
 def equation_rows() -> list[dict]:
     """The report's rows for the paper's equations: one per derived equation, errata marked *cannot be right as printed*."""
     errata = symbolic.errata()
@@ -91,35 +113,54 @@ def equation_rows() -> list[dict]:
     for eq, text in (("(1)", "loop closure of leg i"), ("(8)", "joint positions A")):
         found = by(eq)
         rows.append({"item": f"Eq. {eq}", "paper": text, "companion": "; ".join(
-            f"{e.term}: {e.explanation}" for e in found), "verdict": WRONG if found else REPRODUCED})
+            f"{e.term}: {e.explanation}" for e in found) or "as printed",
+            "evidence": {"kind": "erratum"} if found else {"kind": "claim", "holds": True}})
     rows.insert(1, {"item": "Eq. (2)", "paper": "leg length from (1) dotted with n_li",
                     "companion": "follows from (1) corrected (l_i n_li); l_i² = v_iᵀv_i checked symbolically"
-                    if closure else "does not follow", "verdict": REPRODUCED if closure else DIFFERS})
+                    if closure else "does not follow", "evidence": {"kind": "claim", "holds": bool(closure)}})
     defs = {"(3)": "tansig, used by LMRegressor(activation='tansig')",
             "(4)": "logsig, LMRegressor(activation='logsig')",
             "(5)": "RBF output; NewRBRegressor adds the bias newrb has",
             "(6)": "Gaussian; newrb's radbas is (6) with β = (0.8326/spread)²",
             "(7)": "holds for any β > 0"}
     for eq, text in defs.items():
-        rows.append({"item": f"Eq. {eq}", "paper": "definition", "companion": text, "verdict": REPRODUCED})
+        rows.append({"item": f"Eq. {eq}", "paper": "definition", "companion": text, "evidence": {"kind": "definition"}})
     rows.append({"item": "Eq. (9)", "paper": "base joints B",
                  "companion": "as printed; b is the side length, not the radius (see text errata)",
-                 "verdict": REPRODUCED})
+                 "evidence": {"kind": "claim", "holds": True}})
     for eq in ("(10)", "(11)", "(12)"):
         found = by(eq)
         rows.append({"item": f"Eq. {eq}", "paper": f"q{int(eq[1:-1]) - 9}²",
                      "companion": "; ".join(f"{e.term}: printed {e.printed}, derived {e.derived}" for e in found)
-                     or "equals |A_i − B_i|²", "verdict": WRONG if found else REPRODUCED})
+                     or "equals |A_i − B_i|²",
+                     "evidence": {"kind": "erratum"} if found else {"kind": "claim", "holds": True}})
     rows.sort(key=lambda r: int(r["item"][5:-1]))
     for e in errata:
         if e.equation.startswith("text") or "Figure" in e.equation:
             rows.append({"item": e.equation, "paper": e.printed, "companion": f"{e.derived}: {e.explanation}",
-                         "verdict": WRONG})
-    return rows
+                         "evidence": {"kind": "erratum"}})
+    return _judged(rows)
+
+
+#: The cells of Table 1 the reconstruction was fitted to (chapter 2): the extremes of the legs
+#: (the geometry), the input ranges (the trajectory's strokes), the inputs' means and variances
+#: (the trajectory's durations). Table 2's extremes are 0 and 1 by min–max scaling.
+FITTED_CELLS = {
+    **{("1", row, stat): "the geometry was fitted to the legs' extremes"
+       for row in ("q1", "q2", "q3") for stat in ("min", "max")},
+    **{("1", row, stat): "the trajectory's strokes span the printed input ranges"
+       for row in ("theta", "psi", "c") for stat in ("min", "max")},
+    **{("1", row, stat): "the trajectory's durations were fitted to it"
+       for row in ("theta", "psi", "c") for stat in ("mean", "variance")},
+    **{("2", row, stat): "0 and 1 by min–max scaling" for row in TABLE_ROWS for stat in ("min", "max")},
+}
 
 
 def table_rows(df: pd.DataFrame) -> list[dict]:
-    """The report's rows for Tables 1 and 2: each printed cell beside ours from ``df`` (the data set)."""
+    """The report's rows for Tables 1 and 2: each printed cell beside ours from ``df`` (the data set),
+    with its evidence: a misprint (:func:`~tricept_nb.paper.trajectory.printed_table_flags`), a
+    cell the reconstruction was fitted to (:data:`FITTED_CELLS`), or a prediction held to the
+    printed precision."""
     values = df[list(INPUT_COLUMNS + TARGET_COLUMNS)].to_numpy()
     ours = {"1": trajectory.statistics_table(values), "2": trajectory.normalized_statistics_table(values)}
     printed = {"1": TABLE1, "2": TABLE2}
@@ -133,20 +174,19 @@ def table_rows(df: pd.DataFrame) -> list[dict]:
                 o = float(ours[table].loc[row, stat])
                 key = (table, row, stat)
                 if key in flagged:
-                    verdict, note = WRONG, flagged[key]
-                elif table == "1" and row in ("theta", "psi", "c") and stat in ("mean", "variance"):
-                    verdict, note = REPRODUCED, "matched by construction: trajectory durations fitted to it"
+                    evidence, note = {"kind": "erratum"}, flagged[key]
+                elif key in FITTED_CELLS:
+                    evidence, note = {"kind": "fitted"}, f"difference {o - float(p):+.4g}; {FITTED_CELLS[key]}"
                 else:
                     tol = {"min": 0.05, "max": 0.05, "mean": 0.05, "median": 0.5}.get(stat, 0.01 * abs(float(p)))
                     if table == "2":
                         tol = 0.002
-                    diff = o - float(p)
-                    ok = abs(diff) <= tol
-                    verdict = REPRODUCED if ok else DIFFERS
-                    note = f"difference {diff:+.4g}" + ("" if ok else "; depends on the unknown trajectory")
+                    evidence = {"kind": "value", "printed": float(p), "ours": o, "tolerance": float(tol)}
+                    note = f"difference {o - float(p):+.4g} (tolerance {tol:.2g})" + (
+                        "" if judge(evidence) == REPRODUCED else "; depends on the unknown trajectory")
                 rows.append({"item": f"Table {table}, {row} {stat}", "paper": _g(p), "companion": f"{o:.6g}; {note}",
-                             "verdict": verdict})
-    return rows
+                             "evidence": evidence})
+    return _judged(rows)
 
 
 def _kink(curve: np.ndarray, start: int) -> int:
@@ -155,37 +195,52 @@ def _kink(curve: np.ndarray, start: int) -> int:
     return int(np.argmax(np.abs(np.diff(slope[start:]))) + start + 1)
 
 
+#: Which MSE the report holds against the paper's, for both networks (:func:`rule_markdown` says why).
+MSE_USED = "training MSE"
+
+
+def _mlp_runs(res: dict, data: str) -> list:
+    return [r for runs in (res["mlp"], res["mlp_sum"]) for r in runs if r.data == data]
+
+
 def network_ranges(res: dict) -> list[dict]:
-    """The networks' MSE: the MLP's test MSE as a range over seeds and both trainlm scalings;
-    the RBF's training MSE at the paper's neuron counts as a distribution over seeds × row
-    orders (rounding decides it), as the toolbox runs it: lo and hi are its 5 % and 95 %
-    quantiles, side is where the paper's value lies against them (rounding.paper_side), and
-    "reached by" the variants whose band holds the paper's value."""
+    """The networks' MSE against the paper's, one dict per network and kind of data: the
+    training MSE (:data:`MSE_USED`) over our runs — the MLP over seeds and both trainlm
+    scalings, the RBF at the paper's neuron counts over seeds × row orders as the toolbox runs it
+    (rounding decides it) — with ``lo`` and ``hi`` the band's quantiles
+    (:data:`~tricept_nb.paper.verdicts.BAND`), ``side`` where the paper's value lies against it
+    (:func:`~tricept_nb.paper.verdicts.band_side`), ``values`` the runs, and for the RBF the
+    newrb variants whose band holds the paper's value."""
     out = []
     for data, key in (("normalized", "mse_normalized"), ("real", "mse_real")):
-        tests = [r.test_mse for runs in (res["mlp"], res["mlp_sum"]) for r in runs if r.data == data]
-        lo, hi, paper = float(np.min(tests)), float(np.max(tests)), MLP[key]
+        values = [float(r.train_mse) for r in _mlp_runs(res, data)]
+        lo, hi = (float(q) for q in np.quantile(values, BAND))
+        paper = MLP[key]
         out.append({"network": "MLP", "data": data, "neurons": None, "paper": paper, "lo": lo, "hi": hi,
-                    "side": "inside" if lo <= paper <= hi else ("below" if paper < lo else "above"),
+                    "median": float(np.median(values)), "side": band_side(paper, values), "values": values,
+                    "runs": len(values), "above": int(np.sum(np.asarray(values) > paper)),
                     "reached by": [], "variants": 2})
     out += _rbf_distribution(res["rounding"])
     return out
 
 
 def _rbf_distribution(study: dict) -> list[dict]:
-    # The RBF rows of _network_ranges, from a rounding study.
+    # The RBF rows of network_ranges, from a rounding study.
     table = rounding.distribution_table(study["runs"])
+    runs = study["runs"]
     lo_key, hi_key = (f"{q:.0%}" for q in rounding.QUANTILES)
     out = []
     for data, n in (("normalized", RBF["max_neurons"]), ("real", RBF["neurons_at_mse_real"])):
         grp = table[(table.data == data) & (table.neurons == n)]
         tb = grp[grp.variant == "toolbox"].iloc[0]
-        reached = grp.loc[grp["paper lies"].isin(("inside", "at the edge")), "variant"].tolist()
+        reached = grp.loc[grp["verdict"] == REPRODUCED, "variant"].tolist()
+        values = runs[(runs.data == data) & (runs.neurons == n) & (runs.variant == "toolbox")].sort_values(
+            ["seed", "draw"])["train MSE"].astype(float).tolist()
         out.append({"network": "RBF", "data": data, "neurons": n, "paper": float(tb["paper MSE"]),
                     "lo": float(tb[lo_key]), "hi": float(tb[hi_key]), "median": float(tb["median"]),
                     "side": tb["paper lies"], "runs": int(tb["runs"]), "above": int(tb["runs above paper"]),
                     "below": int(tb["runs below paper"]), "reached by": reached, "variants": len(grp),
-                    "draws": rounding.draws_phrase(study)})
+                    "draws": rounding.draws_phrase(study), "values": values})
     return out
 
 
@@ -197,36 +252,55 @@ def toolbox_repeats(res: dict) -> tuple[int, int]:
     return int(picks.min()), int(picks.max())
 
 
+def _band_text(r: dict) -> str:
+    return f"5–95 % of {r['runs']} runs {r['lo']:.2g} – {r['hi']:.2g}"
+
+
 def rbf_rows(study: dict) -> list[dict]:
     """The report's RBF MSE rows and the plateau row, each stating its frequency over seeds ×
-    row orders; verdicts by rounding.side_verdict and rounding.plateau_holds."""
+    row orders, with their evidence (a band, a share of runs)."""
     rows = []
     for r in _rbf_distribution(study):
         others = [v for v in r["reached by"] if v != "toolbox"]
-        reached = (f"; of the other newrb variants, the band of {', '.join(others)} holds it" if others
-                   else f"; it lies outside the band of every one of the {r['variants']} newrb variants"
-                   if r["side"] in ("below", "above") else "")
+        reached = (f"; of the other newrb variants, the band of {', '.join(others)} reproduces it" if others
+                   else f"; no band of the {r['variants']} newrb variants reproduces it")
         rows.append({"item": f"RBF MSE, {r['data']} data, {r['neurons']} neurons", "paper": _g(r["paper"]),
-                     "companion": f"training MSE as the toolbox runs it, {r['runs']} runs ({r['draws']}): median "
+                     "companion": f"{MSE_USED} as the toolbox runs it, {r['runs']} runs ({r['draws']}): median "
                                   f"{r['median']:.2g}, 5–95 % {r['lo']:.2g} – {r['hi']:.2g}; the paper's value lies "
                                   f"{r['side']} that band, below {r['above']} of the {r['runs']} runs" + reached
                                   + " (chapter 4, What rounding decides)",
                      # The toolbox is what the paper ran; the other variants qualify the verdict.
-                     "verdict": rounding.side_verdict(r["side"])})
-    plateau = rounding.plateau_distribution(study["runs"])
+                     "evidence": {"kind": "band", "printed": r["paper"], "runs": r["values"]},
+                     "short": f"{_band_text(r)} ({r['draws']})"})
+    runs = study["runs"]
+    n_after, n_until = RBF["neurons_at_mse_real"], RBF["max_neurons"]
+    plateau = rounding.plateau_distribution(runs)
     real = plateau[plateau.data == "real"].set_index("variant")
     tb, st = real.loc["toolbox"], real.loc["stable selection"]
-    n_after, n_until = RBF["neurons_at_mse_real"], RBF["max_neurons"]
-    holds = rounding.plateau_holds(tb)
+    flat = _plateau_flags(runs)
     rows.append({"item": "RBF plateau, Section 4.3", "paper": f"no change after {n_after} neurons (real data)",
                  "companion": f"MSE({n_until})/MSE({n_after}) as the toolbox runs it, {tb['runs']} runs "
                               f"({rounding.draws_phrase(study)}): median {tb['median']:.2g}, 5–95 % "
                               f"{tb['5%']:.2g} – {tb['95%']:.2g}; flat (less than {ex.FLAT_SHARE:.0%} lower) in "
-                              f"{tb['flat runs']} of them" + ("" if holds else ", under 95 %: one draw's plateau")
-                              + f"; with the stable selection median {st['median']:.2g}, flat in {st['flat runs']} "
-                              "(chapter 4, What rounding decides)",
-                 "verdict": claim_verdict(holds)})
-    return rows
+                              f"{tb['flat runs']} of them; with the stable selection median {st['median']:.2g}, flat "
+                              f"in {st['flat runs']} (chapter 4, What rounding decides)",
+                 "evidence": {"kind": "share", "holds": flat},
+                 "short": f"flat in {int(tb['flat runs'])} of {int(tb['runs'])} runs ({rounding.draws_phrase(study)})"})
+    return _judged(rows)
+
+
+def _plateau_flags(runs: pd.DataFrame) -> list[bool]:
+    # Per toolbox run on real data: whether MSE(20) is within FLAT_SHARE of MSE(14), as
+    # rounding.plateau_distribution counts its flat runs.
+    n_after, n_until = RBF["neurons_at_mse_real"], RBF["max_neurons"]
+    sub = runs[(runs.data == "real") & (runs.variant == "toolbox")]
+    wide = sub.pivot_table(index=["seed", "draw"], columns="neurons", values="train MSE", aggfunc="first")
+    ratio = (wide[n_until] / wide[n_after]).to_numpy()
+    return [bool(x > 1 - ex.FLAT_SHARE) for x in ratio]
+
+
+#: How close to the printed epoch a run's breakpoint must fall to show the paper's.
+BREAKPOINT_EPOCHS = 2
 
 
 def _network_rows(res: dict) -> list[dict]:
@@ -234,55 +308,70 @@ def _network_rows(res: dict) -> list[dict]:
     for r in network_ranges(res):
         if r["network"] != "MLP":
             continue
-        companion = (f"test MSE over {len(SEEDS)} seeds and both trainlm scalings: {r['lo']:.2g} – {r['hi']:.2g}; "
-                     f"the paper's value lies {r['side']} the range (chapter 3, Which trainlm)")
+        companion = (f"{MSE_USED} over {len(SEEDS)} seeds and both trainlm scalings: median {r['median']:.2g}, "
+                     f"{_band_text(r)}; the paper's value lies {r['side']} that band (chapter 3, Which trainlm)")
         rows.append({"item": f"MLP MSE, {r['data']} data", "paper": _g(r["paper"]), "companion": companion,
-                     "verdict": REPRODUCED if r["side"] == "inside" else DIFFERS})
+                     "evidence": {"kind": "band", "printed": r["paper"], "runs": r["values"]},
+                     "short": f"{_band_text(r)} ({len(SEEDS)} seeds × 2 trainlm scalings)"})
     rbf = rbf_rows(res["rounding"])
     rows += rbf[:-1]
-    mlp_n = next(r for r in res["mlp"] if r.data == "normalized" and r.seed == 0).model
+    normalized = [r for r in res["mlp"] if r.data == "normalized"]
+    falls = [(m.loss_curve_[0] / m.loss_curve_[10], m.loss_curve_[10] / m.loss_curve_[-1])
+             for m in (r.model for r in normalized)]
     rows.append({"item": "MLP curve, Section 4.2", "paper": "rapid fall over the first 10 epochs, then mild slope",
-                 "companion": f"MSE falls {mlp_n.loss_curve_[0] / mlp_n.loss_curve_[10]:.3g}× in 10 epochs, "
-                              f"{mlp_n.loss_curve_[10] / mlp_n.loss_curve_[-1]:.3g}× in the remaining {mlp_n.n_iter_ - 10}",
-                 "verdict": REPRODUCED})
-    rows.append({"item": "MLP breakpoint, Section 4.2", "paper": f"a breakpoint at epoch {MLP['breakpoint_epoch_normalized']}",
+                 "companion": "MSE falls " + ", ".join(f"{a:.3g}×" for a, _ in falls) + " in 10 epochs and "
+                              + ", ".join(f"{b:.3g}×" for _, b in falls) + " in the remaining epochs, per seed",
+                 "evidence": {"kind": "share", "holds": [bool(a > b) for a, b in falls]}})
+    printed_epoch = MLP["breakpoint_epoch_normalized"]
+    kinks = [_kink(r.model.loss_curve_, 20) for r in normalized]
+    near = [abs(k - printed_epoch) <= BREAKPOINT_EPOCHS for k in kinks]
+    rows.append({"item": "MLP breakpoint, Section 4.2", "paper": f"a breakpoint at epoch {printed_epoch}",
                  "companion": "largest change of slope of log MSE after epoch 20, per seed: epochs "
-                              + ", ".join(str(_kink(r.model.loss_curve_, 20)) for r in res["mlp"] if r.data == "normalized")
-                              + "; each where μ drops by a decade: run-dependent, not a property of the method",
-                 "verdict": DIFFERS})
+                              + ", ".join(str(k) for k in kinks)
+                              + f"; within {BREAKPOINT_EPOCHS} epochs of the paper's in {sum(near)} of {len(near)}; "
+                              "each where μ drops by a decade",
+                 "evidence": {"kind": "share", "holds": near},
+                 "short": f"epochs {', '.join(str(k) for k in kinks)} over {len(kinks)} seeds"})
     rows.append(rbf[-1])
     for r in ex.fractions_table(res["mlp"] + res["rbf"]).itertuples(index=False):
+        per_run = ex.fraction_holds(res["mlp"] + res["rbf"], r.network, r.data, r.paper)
         rows.append({"item": f"Section 4.4, {r.network} {r.data}, {r.paper}", "paper": r.paper,
-                     "companion": f"share below the level: {r[3]:.3f} (range {r.range})",
-                     "verdict": r.verdict})
+                     "companion": f"share of test errors below the level: median {r[3]:.3f} (range {r.range}); the "
+                                  f"claim holds in {sum(per_run)} of {len(per_run)} runs",
+                     "evidence": {"kind": "share", "holds": per_run},
+                     "short": f"share below: median {r[3]:.3f} ({r.range}); holds in {sum(per_run)} of {len(per_run)} runs"})
     speed = res["speed"]
+    errors = {m: e for m, e in zip(speed["method"], speed["max |error| [mm]"], strict=True) if "MLP" in m or "RBF" in m}
     rows.append({"item": "'proper accuracy' (Abstract, Section 5)", "paper": f"goal error {GOAL_ERROR:g}",
                  "companion": "max |error| over the workspace box: " + ", ".join(
-                     f"{m} {e:.3g} mm" for m, e in zip(speed["method"], speed["max |error| [mm]"], strict=True)
-                     if "MLP" in m or "RBF" in m) + ": off the training trajectory",
-                 "verdict": DIFFERS})
+                     f"{m} {e:.3g} mm" for m, e in errors.items()) + f": off the training trajectory, against a "
+                     f"machining accuracy of {MACHINING_ACCURACY_MM * 1000:g} µm",
+                 "evidence": {"kind": "claim", "holds": bool(max(errors.values()) <= MACHINING_ACCURACY_MM)},
+                 "short": "max |error| over the box: " + ", ".join(f"{m.split()[0]} {e:.2g} mm" for m, e in errors.items())})
     rows.append({"item": "goal error, Section 4", "paper": "errors below 1e-3 are 'ideal'",
                  "companion": "1e-3 is compared with MSEs in normalized units and in mm²; 1e-3 mm² is an RMS "
                               "error of 32 µm, 1e-3 normalized² one of 6 mm: one level for two units",
-                 "verdict": WRONG})
+                 "evidence": {"kind": "erratum"}})
     rows += beyond_rows(res)
-    return rows
+    return _judged(rows)
 
 
 def beyond_rows(res: dict) -> list[dict]:
     """Chapters 11–12: what a surrogate would need, and where the workspace is ill-conditioned."""
     rows = []
     if "learning" in res:
-        parts = []
+        parts, paper_sized = [], []
         for g, curves in res["learning"].items():
             for target in (0.01, 0.001):
                 # newrb's results are read against a threshold only beyond rounding's reach.
                 parts.append(f"{g}, {target * 1000:g} µm: {reach_phrase(curves, target)}")
+            mlp5 = curves[(curves["network"] == "MLP") & (curves["size"] == MLP["hidden_neurons"])]
+            paper_sized.append(bool(len(mlp5)) and float(mlp5["max |error| [mm]"].min()) <= MACHINING_ACCURACY_MM)
         rows.append({"item": "'proper accuracy', what it would take (chapter 12)",
                      "paper": "the networks replace the kinematics with proper accuracy",
                      "companion": "trained on poses of the whole box, the smallest network reaching a maximum error "
                                   "over the box of: " + "; ".join(parts),
-                     "verdict": DIFFERS})
+                     "evidence": {"kind": "claim", "holds": all(paper_sized)}})
     if "conditioning" in res:
         parts = []
         for g, study in res["conditioning"].items():
@@ -293,36 +382,40 @@ def beyond_rows(res: dict) -> list[dict]:
         rows.append({"item": "Section 4: the workspace's conditioning (chapter 11)", "paper": "not discussed",
                      "companion": "condition number of the inverse-kinematics Jacobian over the box: "
                                   + "; ".join(parts),
-                     "verdict": NOT_TESTABLE})
-    return rows
+                     "evidence": {"kind": "untestable"}})
+    return _judged(rows)
 
 
 def _figure_rows(res: dict) -> list[dict]:
     fits = res["fits"]
     best = min(f.max_residual for f in fits)
-    return [
+    a = TriceptGeometry.paper_fit().a
+    return _judged([
         {"item": "Figure 1", "paper": "Tricept whose passive leg turns with the platform",
-         "companion": "redrawn in both models; (8) models a passive leg kept vertical", "verdict": DIFFERS},
+         "companion": "redrawn in both models; (8) models a passive leg kept vertical",
+         "evidence": {"kind": "claim", "holds": False}},
         {"item": "Figures 2, 3", "paper": "generic network schemes", "companion":
          "drawn from the trained networks, weights as line widths and colours (chapters 3, 4)",
-         "verdict": NOT_TESTABLE},
+         "evidence": {"kind": "untestable"}},
         {"item": "Figure 4", "paper": "distribution of θ, ψ, C", "companion":
-         "regenerated from the reconstructed trajectory; the paper's path is not described", "verdict": DIFFERS},
+         "regenerated from the reconstructed trajectory; the paper's path is not described",
+         "evidence": {"kind": "untestable"}},
         {"item": "Figures 5a, 5b, 6a, 6b", "paper": "MSE curves", "companion":
          "regenerated with test curves and the spread over seeds (chapters 3–4); levels as in the MSE rows",
-         "verdict": DIFFERS},
+         "evidence": {"kind": "untestable"}},
         {"item": "Figure 7", "paper": "four error histograms, 7(a)–(b) captioned RBF", "companion":
          "regenerated; the caption cannot be right: 7(a)–(b) must be the MLP (four simulations, two networks)",
-         "verdict": WRONG},
+         "evidence": {"kind": "erratum"}},
         {"item": "Section 4: dimensions", "paper": "not stated", "companion":
          f"fitted to Table 1's extremes: best residual {best:.2g} mm (extremes alone: several solutions); only a "
-         f"{TriceptGeometry.paper_fit().a:.2g} mm platform also matches the means", "verdict": NOT_TESTABLE},
+         f"{a:.2g} mm platform also matches the means", "evidence": {"kind": "untestable"},
+         "short": f"not printed; only a {a:.2g} mm moving platform fits Table 1"},
         {"item": "Section 4: 4818 samples", "paper": str(N_SAMPLES), "companion": f"{len(res['df'])} samples",
-         "verdict": REPRODUCED},
+         "evidence": {"kind": "value", "printed": float(N_SAMPLES), "ours": float(len(res["df"])), "tolerance": 0.0}},
         {"item": "Section 4.1: settings", "paper": f"MLP {MLP['hidden_neurons']} neurons, {MLP['epochs']} epochs; RBF "
          f"≤ {RBF['max_neurons']} neurons, spread {RBF['spread_normalized']:g} / {RBF['spread_real']:g}",
-         "companion": "used as printed", "verdict": REPRODUCED},
-    ]
+         "companion": "used as printed", "evidence": {"kind": "definition"}},
+    ])
 
 
 def _check_results(results) -> dict:
@@ -334,46 +427,72 @@ def _check_results(results) -> dict:
     return results
 
 
-def reproduction_table(results: dict | None = None) -> pd.DataFrame:
-    """One row per equation, table cell, figure and number of Sections 2–4, with the verdict."""
+def report_rows(results: dict | None = None, *, timing: bool = True) -> list[dict]:
+    """Every row of the report — the equations, figures, numbers and claims, Tables 1–2 cell by
+    cell and (with ``timing``) the speed claims — each a dict with ``item``, ``paper``,
+    ``companion``, its ``evidence`` and the ``verdict`` :func:`~tricept_nb.paper.verdicts.judge`
+    gives that evidence; headline rows also have a ``short`` account of ours."""
     res = chapter_results() if results is None else _check_results(results)
     rows = equation_rows() + _figure_rows(res) + _network_rows(res) + table_rows(res["df"])
-    for row in rows:
-        check_verdict(row["verdict"])
-    return pd.DataFrame(rows, columns=["item", "paper", "companion", "verdict"])
+    if timing:
+        rows += _timing_rows(res)
+    return _judged(rows)
+
+
+def reproduction_table(results: dict | None = None, *, timing: bool = False) -> pd.DataFrame:
+    """One row per equation, table cell, figure and number of Sections 2–4, with the verdict
+    (:func:`report_rows`; ``timing`` adds the speed claims)."""
+    return pd.DataFrame(report_rows(results, timing=timing), columns=["item", "paper", "companion", "verdict"])
 
 
 def timing_table(results: dict | None = None) -> pd.DataFrame:
     """The claims about speed, with this machine's timings (volatile, unlike the other rows)."""
     res = chapter_results() if results is None else _check_results(results)
+    return pd.DataFrame(_timing_rows(res), columns=["item", "paper", "companion", "verdict"])
+
+
+def _timed(rows: list[dict]) -> list[dict]:
+    # The speed rows carry this machine's timings: marked, so that a page can set them apart.
+    for row in rows:
+        row["timing"] = True
+    return rows
+
+
+def _timing_rows(res: dict) -> list[dict]:
     speed = res["speed"]
     one = dict(zip(speed["method"], speed["vs closed form (one)"], strict=True))
     batch = dict(zip(speed["method"], speed[[c for c in speed.columns if c.startswith("vs closed form (batch")][0]],
                      strict=True))
-    fastest = min(one["MLP 3-5-3"], one["RBF 20 neurons"], batch["MLP 3-5-3"], batch["RBF 20 neurons"])
+    nets = ("MLP 3-5-3", "RBF 20 neurons")
+    fastest = min(min(one[m] for m in nets), min(batch[m] for m in nets))
     split = ex.make_split(res["df"], normalized=True, seed=0)
     t_mlp, _ = best_time(lambda: LMRegressor(max_epochs=222, random_state=0).fit(split.x_train, split.y_train), 1)
     t_rbf, _ = best_time(lambda: NewRBRegressor(spread=2.0, max_neurons=20).fit(split.x_train, split.y_train), 1)
-    return pd.DataFrame([
+    faster = ("a network is over twice as fast as the closed form somewhere" if fastest <= 0.5 else
+              "no network is even twice as fast as the exact closed form" if fastest < 1 else
+              "every network is slower than the exact closed form")
+    rows = [
         {"item": "Section 5: speed", "paper": "networks 'considerably faster than robot's normal kinematic calculation'",
          "companion": f"one pose: MLP {one['MLP 3-5-3']:.2f}×, RBF {one['RBF 20 neurons']:.2f}× the closed form's time; "
-                      f"10^6 poses: MLP {batch['MLP 3-5-3']:.2f}×, RBF {batch['RBF 20 neurons']:.2f}×"
-                      + ("; no network is even twice as fast as the exact closed form" if fastest > 0.5
-                         else "; a network is over twice as fast somewhere, at the error above"),
-         "verdict": claim_verdict(bool(fastest <= 0.5))},
-        *([] if "compiled" not in res else [{
+                      f"10^6 poses: MLP {batch['MLP 3-5-3']:.2f}×, RBF {batch['RBF 20 neurons']:.2f}×; {faster}",
+         "evidence": {"kind": "claim", "holds": bool(fastest <= 0.5)},
+         "short": f"one pose: MLP {one['MLP 3-5-3']:.2f}×, RBF {one['RBF 20 neurons']:.2f}× the closed form's time"}]
+    if "compiled" in res:
+        comp = res["compiled"]
+        ratios = {m: r for m, r in zip(comp["method"], comp["vs closed form (loop)"], strict=True)
+                  if "closed form" not in m}
+        rows.append({
             "item": "Section 5: speed, compiled (chapter 13)",
             "paper": "networks 'considerably faster than robot's normal kinematic calculation'",
-            "companion": "numba, in a compiled loop: " + ", ".join(
-                f"{m} {r:.2f}× the closed form's time" for m, r in zip(
-                    res["compiled"]["method"], res["compiled"]["vs closed form (loop)"], strict=True)
-                if "closed form" not in m),
-            "verdict": claim_verdict(bool(res["compiled"]["vs closed form (loop)"].iloc[1:].min() < 0.5))}]),
-        {"item": "Section 3: RBF trains faster", "paper": "RBF networks usually train much faster than an MLP",
-         "companion": f"fit on the normalized data: newrb (20 neurons) {t_rbf:.2f} s, trainlm (222 epochs) "
-                      f"{t_mlp:.2f} s",
-         "verdict": claim_verdict(bool(t_rbf < 0.5 * t_mlp))},
-    ])
+            "companion": "numba, in a compiled loop: " + ", ".join(f"{m} {r:.2f}× the closed form's time"
+                                                                   for m, r in ratios.items()),
+            "evidence": {"kind": "claim", "holds": bool(min(ratios.values()) < 0.5)},
+            "short": "compiled: " + ", ".join(f"{m.split()[0]} {r:.2f}×" for m, r in ratios.items()) + " the closed form's time"})
+    rows.append({"item": "Section 3: RBF trains faster", "paper": "RBF networks usually train much faster than an MLP",
+                 "companion": f"fit on the normalized data: newrb (20 neurons) {t_rbf:.2f} s, trainlm (222 epochs) "
+                              f"{t_mlp:.2f} s",
+                 "evidence": {"kind": "claim", "holds": bool(t_rbf < 0.5 * t_mlp)}})
+    return _timed(_judged(rows))
 
 
 def figure_manifest_markdown() -> str:
@@ -390,7 +509,8 @@ def figure_manifest_markdown() -> str:
 
 
 #: The colour of each verdict's badge in the book (sphinx-design's badge roles).
-BADGES = {REPRODUCED: "success", DIFFERS: "warning", WRONG: "danger", NOT_TESTABLE: "info"}
+BADGES = {REPRODUCED: "success", DIFFERS: "warning", WRONG: "danger", NOT_TESTABLE: "info",
+          USED: "secondary", MATCHED: "secondary"}
 
 # Where each row is computed: an item (exact, else its start) → chapter[#section].
 _SECTIONS = {
@@ -478,6 +598,12 @@ def verdict_counts(table: pd.DataFrame) -> str:
     return f"{len(table)} rows: " + ", ".join(f"{counts.get(v, 0)} {v}" for v in BADGES) + "\n"
 
 
+#: The groups of the landing page's summary, in order, each with its heading.
+SUMMARY_GROUPS = ((REPRODUCED, "What holds"), (DIFFERS, "What differs"), (WRONG, "What cannot be right as printed"),
+                  (NOT_TESTABLE, "What cannot be tested"), (MATCHED, "Matched by construction"),
+                  (USED, "Used as stated"))
+
+
 def summary_markdown(table: pd.DataFrame, *, prefix: str = "") -> str:
     """The report at a glance: for each verdict, the rows that got it, each linked to the chapter
     section that computes it; the cells of Tables 1–2 counted rather than listed.
@@ -493,8 +619,7 @@ def summary_markdown(table: pd.DataFrame, *, prefix: str = "") -> str:
     if not isinstance(prefix, str):
         raise TypeError(f"prefix={prefix!r} must be a str")
     lines = []
-    for verdict, intro in ((REPRODUCED, "What holds"), (DIFFERS, "What differs"),
-                           (WRONG, "What cannot be right as printed"), (NOT_TESTABLE, "What cannot be tested")):
+    for verdict, intro in SUMMARY_GROUPS:
         items = [str(i) for i in table.loc[table["verdict"] == verdict, "item"]]
         if not items:
             continue
@@ -508,3 +633,39 @@ def summary_markdown(table: pd.DataFrame, *, prefix: str = "") -> str:
                 linked.append(f"[{cells} cell{'s' * (cells > 1)} of Table {number}]({prefix}{_SECTIONS[f'Table {number}']})")
         lines.append(f"- {badge(verdict)} **{intro}** ({len(items)}): " + "; ".join(linked) + ".")
     return "\n".join(lines) + "\n"
+
+
+#: The rows of the landing page's headline table, by item (exact, else its start), in order:
+#: the four MSEs, the plateau and the breakpoint, Section 4.4's error shares, the speed claims,
+#: the accuracy over the workspace, the geometry.
+HEADLINE = ("MLP MSE, normalized data", "MLP MSE, real data", "RBF MSE, normalized data", "RBF MSE, real data",
+            "RBF plateau", "MLP breakpoint", "Section 4.4", "Section 5: speed", "'proper accuracy' (Abstract",
+            "Section 4: dimensions")
+
+
+def headline_table(rows: list[dict]) -> pd.DataFrame:
+    """The landing page's headline table from :func:`report_rows` (with the speed rows): for
+    each claim of :data:`HEADLINE`, the paper's value, ours in short (its range and what the
+    range is over) and the report's verdict, row for row the report's."""
+    if not isinstance(rows, list) or not all(isinstance(r, dict) and "item" in r for r in rows):
+        raise TypeError("rows must be the list of dicts report_rows() returns")
+    out = []
+    for key in HEADLINE:
+        for r in rows:
+            if r["item"] == key or r["item"].startswith(key):
+                out.append({"item": r["item"], "paper": r["paper"], "ours": r.get("short", r["companion"]),
+                            "verdict": r["verdict"]})
+    missing = [k for k in HEADLINE if not any(o["item"].startswith(k) for o in out)]
+    if missing:
+        raise ValueError(f"the report has no row for the headline claim(s) {missing}")
+    return pd.DataFrame(out, columns=["item", "paper", "ours", "verdict"])
+
+
+def rule_markdown() -> str:
+    """The verdict rule as the report page states it, with what each verdict word means."""
+    words = "\n".join(f"- {badge(v)} {meaning}" for v, meaning in VERDICTS.items())
+    return f"{RULE}\n\nWhich MSE: the {MSE_USED} for both networks ({_MSE_WHY}).\n\n{words}\n"
+
+
+_MSE_WHY = ("the paper names no split; the training MSE is what both toolboxes report by default — trainlm's "
+            "training record, newrb's goal — and the only one newrb has")

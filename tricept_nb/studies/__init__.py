@@ -24,8 +24,9 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     ],
     "experiments": [
         "RBF_VARIANTS", "RunResult", "SECTION_4_4_CLAIMS", "Split", "comparison_table", "error_fractions",
-        "fractions_table", "input_repeats", "make_split", "performance_curves", "rbf_curves", "rbf_plateau",
-        "rbf_range_table", "rbf_range_verdicts", "rbf_variant_runs", "run_mlp", "run_rbf", "run_seeds", "seed_summary"
+        "fraction_holds", "fractions_table", "input_repeats", "make_split", "performance_curves", "rbf_curves",
+        "rbf_plateau", "rbf_range_table", "rbf_range_verdicts", "rbf_variant_runs", "run_mlp", "run_rbf", "run_seeds",
+        "seed_summary"
     ],
     "findings": [
         "ROUNDING_FACTOR", "dense_agreement_finding", "error_distribution_verdict", "mlp_seed_verdict"

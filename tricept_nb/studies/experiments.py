@@ -36,7 +36,7 @@ from ..validation import (
 __all__ = ["Split", "make_split", "RunResult", "run_mlp", "run_rbf", "run_seeds", "seed_summary",
            "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table", "rbf_plateau", "performance_curves",
            "input_repeats", "rbf_range_verdicts",
-           "comparison_table", "error_fractions", "fractions_table", "SECTION_4_4_CLAIMS"]
+           "comparison_table", "error_fractions", "fractions_table", "fraction_holds", "SECTION_4_4_CLAIMS"]
 
 
 @dataclass(frozen=True)
@@ -358,6 +358,19 @@ SECTION_4_4_CLAIMS = (
     ("RBF", "normalized", 1e-4, "more than 90 % of errors below 1e-4", lambda f: f > 0.9),
     ("RBF", "real", 1e-2, "more than 90 % of errors below 1e-2", lambda f: f > 0.9),
 )
+
+
+def fraction_holds(results: list[RunResult], network: str, data: str, claim: str) -> list[bool]:
+    """Per run of ``network`` on ``data``: whether Section 4.4's ``claim`` (a claim text of
+    :data:`SECTION_4_4_CLAIMS`) holds for that run's test errors."""
+    results = check_results(results)
+    match = [c for c in SECTION_4_4_CLAIMS if c[:2] == (network, data) and c[3] == claim]
+    if not match:
+        raise ValueError(f"no Section 4.4 claim {claim!r} for {network} on {data} data; the claims are "
+                         f"{[c[3] for c in SECTION_4_4_CLAIMS]}")
+    _, _, threshold, _, holds = match[0]
+    return [bool(holds(float(np.mean(np.abs(r.test_errors) < threshold)))) for r in results
+            if r.network == network and r.data == data]
 
 
 def fractions_table(results: list[RunResult]) -> pd.DataFrame:

@@ -25,7 +25,7 @@ from threadpoolctl import threadpool_limits
 from ..nets.rbf import NEWRB_PARAMS, NewRBRegressor, radbas_design, solve_output_layer
 from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS
 from ..paper.printed import RBF
-from ..paper.verdicts import DIFFERS, REPRODUCED
+from ..paper.verdicts import BAND, DIFFERS, REPRODUCED, band_side, band_verdict
 from ..validation import check_count, check_dataframe, check_int_sequence, check_real, check_real_sequence, check_seed
 from .experiments import FLAT_SHARE, RBF_VARIANTS, make_split
 from .sweeps import check_n_jobs, run_sweep
@@ -41,7 +41,7 @@ N_DRAWS = 20
 #: Workers of the study as the chapters and the report run it (the results do not depend on it).
 N_JOBS = 2
 #: The band a printed value must lie in to count as inside the distribution.
-QUANTILES = (0.05, 0.95)
+QUANTILES = BAND
 #: The neuron counts at which the paper prints an MSE (20 normalized, 14 real) and its maximum.
 PAPER_AT = (RBF["neurons_at_mse_real"], RBF["max_neurons"])
 _PAPER_MSE = {"normalized": RBF["mse_normalized"], "real": RBF["mse_real"]}
@@ -179,9 +179,8 @@ def _variant_order(variants) -> list[str]:
 
 
 def paper_side(paper: float, values, quantiles=QUANTILES) -> str:
-    """Where ``paper`` lies against ``values``: ``"inside"`` the band of the two quantiles,
-    ``"below"`` or ``"above"`` it; ``"at the edge"`` of it when the two halves of ``values``
-    (its even and odd positions) put it on different sides than the whole does.
+    """Where ``paper`` lies against ``values``: :func:`~tricept_nb.paper.verdicts.band_side`
+    (``"inside"``, ``"below"``, ``"above"`` the band of the two quantiles, or ``"at the edge"``).
 
     Parameters
     ----------
@@ -190,28 +189,13 @@ def paper_side(paper: float, values, quantiles=QUANTILES) -> str:
         At least 4 runs.
     quantiles : (float, float)
     """
-    paper = check_real(paper, "paper")
-    values = np.asarray(check_real_sequence(values, "values"))
-    if values.size < 4:
-        raise ValueError(f"values has {values.size} runs: at least 4 are needed to split it in halves")
-    lo, hi = check_real_sequence(quantiles, "quantiles", length=2, minimum=0.0, maximum=1.0)
-    if not lo < hi:
-        raise ValueError(f"quantiles={quantiles!r} must be increasing")
-
-    def side(v):
-        q_lo, q_hi = np.quantile(v, [lo, hi])
-        return "below" if paper < q_lo else ("above" if paper > q_hi else "inside")
-
-    sides = {side(values), side(values[0::2]), side(values[1::2])}
-    return sides.pop() if len(sides) == 1 else "at the edge"
+    return band_side(paper, values, quantiles)
 
 
-def side_verdict(side: str) -> str:
-    """The verdict on a printed value from :func:`paper_side`: reproduced when it lies inside
-    the band (or at its edge: a draw of this distribution could print it), else differs."""
-    if side not in ("inside", "at the edge", "below", "above"):
-        raise ValueError(f"side={side!r} must be 'inside', 'at the edge', 'below' or 'above'")
-    return REPRODUCED if side in ("inside", "at the edge") else DIFFERS
+def side_verdict(side: str, lo: float, hi: float) -> str:
+    """The verdict on a printed value from :func:`paper_side` and the band ``[lo, hi]`` it was
+    held against: :func:`~tricept_nb.paper.verdicts.band_verdict`, the report's one rule."""
+    return band_verdict(side, lo, hi)
 
 
 def distribution_table(runs: pd.DataFrame, column: str = "train MSE", quantiles=QUANTILES) -> pd.DataFrame:
@@ -236,7 +220,7 @@ def distribution_table(runs: pd.DataFrame, column: str = "train MSE", quantiles=
                              "median": float(np.median(v)), f"{hi:.0%}": float(np.quantile(v, hi)),
                              "max": float(v.max()), "runs below paper": int(np.sum(v < paper)),
                              "runs above paper": int(np.sum(v > paper)), "paper lies": side,
-                             "verdict": side_verdict(side),
+                             "verdict": side_verdict(side, float(np.quantile(v, lo)), float(np.quantile(v, hi))),
                              "repeat picks (median)": float(np.median(grp["repeat picks"])),
                              "repeat picks (max)": int(grp["repeat picks"].max())})
     return pd.DataFrame(rows)
@@ -346,32 +330,33 @@ def distribution_sentence(row, *, draws: str = "") -> str:
     return (f"{str(row['data']).capitalize()} data, {row['neurons']} neurons, {row['variant']}: median "
             f"{row['median']:.2g}, {lo_key}–{hi_key} band {row[lo_key]:.2g} – {row[hi_key]:.2g}, all runs "
             f"{row['min']:.2g} – {row['max']:.2g}{what}; the paper's {row['paper MSE']:g} lies {where}: "
-            f"{_runs_phrase(row)}. Verdict: **{side_verdict(side)}**.")
+            f"{_runs_phrase(row)}. Verdict: **{side_verdict(side, row[lo_key], row[hi_key])}**.")
 
 
-def plateau_holds(row, share: float = QUANTILES[1]) -> bool:
-    """Whether the paper's plateau holds as a property of the algorithm on a row of
-    :func:`plateau_distribution`: flat in at least ``share`` of the runs (the same 5 % margin
-    as the band of :func:`paper_side`)."""
+def plateau_holds(row, share: float = BAND[0]) -> bool:
+    """Whether the paper's plateau is reproduced on a row of :func:`plateau_distribution`: flat
+    in at least ``share`` of the runs (the report's one rule: one run of ours could have shown
+    it, :data:`~tricept_nb.paper.verdicts.RULE`)."""
     share = check_real(share, "share", minimum=0.0, maximum=1.0)
     return bool(int(row["flat runs"]) >= share * int(row["runs"]))
 
 
 def plateau_sentence(row, *, after: int = RBF["neurons_at_mse_real"], until: int = RBF["max_neurons"],
-                     share: float = QUANTILES[1]) -> str:
-    """One row of :func:`plateau_distribution` as a whole sentence with the verdict on the
-    paper's "no change": it holds as a property of the algorithm when the MSE stays flat in at
-    least ``share`` of the runs (:func:`plateau_holds`), else it is not."""
+                     share: float = BAND[0]) -> str:
+    """One row of :func:`plateau_distribution` as a whole sentence. For the toolbox (what the
+    paper ran) it ends with the verdict on the paper's "no change": reproduced when the MSE stays
+    flat in at least ``share`` of the runs (:func:`plateau_holds`); another variant's sentence
+    gives its count only (near the threshold, which side a count falls on is the machine's draw)."""
     lo_key, hi_key = (k for k in row.keys() if str(k).endswith("%"))
     flat, n = int(row["flat runs"]), int(row["runs"])
-    holds = plateau_holds(row, share)
-    return (f"{str(row['data']).capitalize()} data, {row['variant']}: MSE({until})/MSE({after}) has median "
+    text = (f"{str(row['data']).capitalize()} data, {row['variant']}: MSE({until})/MSE({after}) has median "
             f"{row['median']:.2g} ({lo_key}–{hi_key}: {row[lo_key]:.2g} – {row[hi_key]:.2g}); it stays flat (falls by "
-            f"less than {FLAT_SHARE:.0%}) in {flat} of {n} runs, "
-            # One wording for every share short of the threshold: a second one at 5 % would flip
-            # with the machine's draws for a variant near it (stable selection: 4 of 105).
-            + ("so the paper's plateau is a property of the algorithm" if holds else
-               f"fewer than {share:.0%} of them, so the paper's plateau is not a property of the algorithm")
+            f"less than {FLAT_SHARE:.0%}) in {flat} of {n} runs")
+    if row["variant"] != "toolbox":
+        return text + "."
+    holds = plateau_holds(row, share)
+    return (text + (f", at least {share:.0%} of them: one run could have shown the paper's plateau" if holds else
+                    f", fewer than {share:.0%} of them: one run would hardly show the paper's plateau")
             + f". Verdict on \"no change\": **{REPRODUCED if holds else DIFFERS}**.")
 
 
