@@ -99,3 +99,22 @@ def test_dataset_split_and_csv_roundtrip(tmp_path):
     pd.DataFrame({"x": [1]}).to_csv(tmp_path / "bad.csv", index=False)
     with pytest.raises(ValueError, match="expected"):
         data.read_dataset(tmp_path / "bad.csv")
+
+
+def test_chapters_trajectory_is_a_member_of_the_stroke_family():
+    counts = tr.chapters_stroke_counts()
+    assert counts.sum() == tr.N_SAMPLES and counts.min() >= 0
+    a, b = tr.stroke_trajectory(counts).poses, tr.paper_trajectory().poses
+    np.testing.assert_array_equal(a[np.lexsort(a.T)], b[np.lexsort(b.T)])
+
+
+def test_stroke_family_checks_and_whole_counts():
+    n = 1 + 5 * len(tr.STROKES)
+    with pytest.raises(ValueError, match=f"{n} entries"):
+        tr.stroke_segments(np.ones(3))
+    with pytest.raises(ValueError, match=">= 0"):
+        tr.stroke_segments(-np.ones(n))
+    with pytest.raises(ValueError, match="whole"):
+        tr.stroke_segments(np.full(n, 1.5))
+    w = tr.whole_counts(np.r_[0.0, np.full(n - 1, 1.0)], 100)
+    assert w.sum() == 100 and w[0] == 0

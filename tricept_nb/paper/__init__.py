@@ -15,13 +15,15 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "TABLE1", "TABLE2", "TABLE_COLUMNS", "TABLE_ROWS", "THETA_RANGE", "WORKSPACE"
     ],
     "reconstruction": [
-        "EXTREME_NAMES", "GeometryFit", "START_GRID", "candidates_table", "fit_geometry", "leg_length_extremes",
-        "leg_lengths", "printed_extremes", "singularity_report"
+        "EXTREME_NAMES", "GeometryFit", "START_GRID", "TABLE1_CELLS", "candidates_table", "fit_geometry",
+        "leg_length_extremes", "leg_lengths", "median_bound", "printed_extremes", "printed_medians",
+        "singularity_report", "table1_residuals"
     ],
     "trajectory": [
-        "DURATIONS", "HOME", "Trajectory", "WAYPOINTS", "compare_tables", "correctly_rounded_cube", "fit_durations",
-        "mapminmax", "minimum_jerk", "minmax_scaler", "normalized_statistics_table", "paper_trajectory",
-        "printed_table_flags", "statistics_table"
+        "DURATIONS", "HOME", "STROKES", "STROKE_SEGMENTS", "Trajectory", "WAYPOINTS", "chapters_stroke_counts",
+        "compare_tables", "correctly_rounded_cube", "fit_durations", "mapminmax", "minimum_jerk", "minmax_scaler",
+        "normalized_statistics_table", "paper_trajectory", "printed_table_flags", "statistics_table",
+        "stroke_segments", "stroke_trajectory", "whole_counts"
     ],
     "verdicts": [
         "BAND", "DIFFERS", "KINDS", "MATCHED", "MAX_BAND_RATIO", "NOT_TESTABLE", "REPRODUCED", "RULE", "USED",

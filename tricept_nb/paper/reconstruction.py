@@ -17,7 +17,7 @@ import numpy as np
 from ..robot.geometry import TriceptGeometry, check_geometry, check_passive_leg
 from ..robot.kinematics import check_poses, inverse_kinematics, jacobian
 from ..validation import ParameterTypeError, check_array, check_count, check_real
-from .printed import TABLE1, WORKSPACE
+from .printed import TABLE1, TABLE2, TABLE_COLUMNS, TABLE_ROWS, THETA_RANGE, WORKSPACE
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -32,6 +32,10 @@ __all__ = [
     "fit_geometry",
     "singularity_report",
     "candidates_table",
+    "printed_medians",
+    "median_bound",
+    "TABLE1_CELLS",
+    "table1_residuals",
 ]
 
 #: The two forms of Eqs. (10)–(12) :func:`leg_lengths` evaluates.
@@ -165,8 +169,20 @@ START_GRID = np.array(np.meshgrid([25.0, 75.0, 150.0, 300.0], [300.0, 500.0, 700
                                   [-100.0, 0.0, 100.0], indexing="ij")).reshape(3, -1).T
 
 
+def _grid_extremes(geometry: TriceptGeometry, x: np.ndarray, equations: str, passive_leg: str) -> np.ndarray:
+    # The four extremes over the scan ``x`` alone, without polishing: one vectorized call.
+    q = leg_lengths(x, geometry, equations=equations, passive_leg=passive_leg)
+    with np.errstate(invalid="ignore"):
+        return np.array([np.nanmin(q[:, 0]), np.nanmax(q[:, 0]), np.nanmin(q[:, 1]), np.nanmax(q[:, 1])])
+
+
+#: Starts of :func:`fit_geometry` whose coarse solutions lie within this many mm (every
+#: dimension) of one another are polished once: they are one solution.
+_MERGE_MM = 0.5
+
+
 def fit_geometry(*, equations: str = "derived", passive_leg: str = "fixed", starts=None,
-                 grid: int = 21, tolerance: float = 0.1) -> list[GeometryFit]:
+                 grid: int = 21, tolerance: float = 0.1, coarse: bool = True) -> list[GeometryFit]:
     """Solve for (a, b, d) so the box extremes match Table 1, from many starts.
 
     Parameters
@@ -175,6 +191,12 @@ def fit_geometry(*, equations: str = "derived", passive_leg: str = "fixed", star
         Initial (a, b, d) [mm]; by default :data:`START_GRID` (36 starts).
     tolerance : float
         Only solutions whose largest residual is below ``tolerance`` mm are returned.
+    coarse : bool, default True
+        Solve first from every start against the extremes of the ``grid``² × {c_min, c_max}
+        scan alone (one vectorized evaluation, no polishing), merge the coarse solutions, and
+        polish one start per merged solution against the polished extremes
+        (:func:`leg_length_extremes`). ``False`` polishes from every start, as the first
+        release did (about 30 times slower); the tests check both give the same solutions.
 
     Solutions closer than 0.5 mm in every dimension are merged; best first.
     """
@@ -183,34 +205,156 @@ def fit_geometry(*, equations: str = "derived", passive_leg: str = "fixed", star
     _check_options(equations, passive_leg)
     grid = check_count(grid, "grid", minimum=2, maximum=1000)
     tolerance = check_real(tolerance, "tolerance", minimum=0.0, exclusive_minimum=True)
+    if not isinstance(coarse, bool):
+        raise ParameterTypeError(f"coarse={coarse!r} must be True or False")
     target = printed_extremes()
     starts = START_GRID if starts is None else check_array(starts, "starts", ncols=3, allow_single=True,
                                                            max_rows=10_000)
-    found: list[tuple[np.ndarray, np.ndarray]] = []
+    scan = _box_grid(grid)
 
-    def residual(p):
-        g = TriceptGeometry(abs(p[0]) + 1e-9, abs(p[1]) + 1e-9, p[2])
-        ext = leg_length_extremes(g, equations=equations, passive_leg=passive_leg, grid=grid)
+    def geometry_of(p):
+        return TriceptGeometry(abs(p[0]) + 1e-9, abs(p[1]) + 1e-9, p[2])
+
+    def polished(p):
+        ext = leg_length_extremes(geometry_of(p), equations=equations, passive_leg=passive_leg, grid=grid)
         return np.nan_to_num(ext - target, nan=1e4)
 
-    for p0 in starts:
+    def scanned(p):
+        return np.nan_to_num(_grid_extremes(geometry_of(p), scan, equations, passive_leg) - target, nan=1e4)
+
+    def solve(residual, p0):
         sol = least_squares(residual, p0, x_scale=np.array([50.0, 50.0, 50.0]), xtol=1e-12, ftol=1e-12)
-        p = np.array([abs(sol.x[0]), abs(sol.x[1]), sol.x[2]])
-        found.append((p, sol.fun))
+        return np.array([abs(sol.x[0]), abs(sol.x[1]), sol.x[2]]), sol.fun
+
+    if coarse:
+        groups: list[list] = []  # [coarse solution, number of starts]
+        for p0 in starts:
+            p, _ = solve(scanned, p0)
+            for entry in groups:
+                if np.all(np.abs(entry[0] - p) < _MERGE_MM):
+                    entry[1] += 1
+                    break
+            else:
+                groups.append([p, 1])
+        found = [(*solve(polished, p), n) for p, n in groups]
+    else:
+        found = [(*solve(polished, p0), 1) for p0 in starts]
     merged: list[list] = []
-    for p, res in sorted(found, key=lambda item: np.max(np.abs(item[1]))):
+    for p, res, n in sorted(found, key=lambda item: np.max(np.abs(item[1]))):
         for entry in merged:
-            if np.all(np.abs(entry[0] - p) < 0.5):
-                entry[2] += 1
+            if np.all(np.abs(entry[0] - p) < _MERGE_MM):
+                entry[2] += n
                 break
         else:
-            merged.append([p, res, 1])
+            merged.append([p, res, n])
     return [
         GeometryFit(TriceptGeometry(*np.maximum(np.round(p, 4), [1e-4, 1e-4, -np.inf])),
                     np.asarray(res), n)
         for p, res, n in merged
         if np.max(np.abs(res)) <= tolerance
     ]
+
+
+def printed_medians() -> np.ndarray:
+    """Table 1's medians of q1, q2, q3 [mm]."""
+    return np.array([TABLE1[f"q{i}"]["median"] for i in (1, 2, 3)])
+
+
+def _min_over_angles(geometry, c: float, leg: int, equations: str, passive_leg: str, grid: int) -> float:
+    # min over θ, ψ in the box of q_leg(θ, ψ, c): the scan's smallest, polished by L-BFGS-B
+    # (a scan alone would overstate the minimum, and so the bound).
+    from scipy.optimize import minimize
+
+    th = np.linspace(*WORKSPACE["theta"], grid)
+    ps = np.linspace(*WORKSPACE["psi"], grid)
+    x = np.array(np.meshgrid(th, ps, [c], indexing="ij")).reshape(3, -1).T
+    q = leg_lengths(x, geometry, equations=equations, passive_leg=passive_leg)[:, leg]
+    start = x[np.nanargmin(q), :2]
+
+    def f(p):
+        x1 = np.array([[p[0], p[1], c]])
+        value = leg_lengths(x1, geometry, equations=equations, passive_leg=passive_leg)[0, leg]
+        if equations != "derived":
+            return value
+        return value, jacobian(x1, geometry, passive_leg=passive_leg)[0, leg, :2]
+
+    res = minimize(f, start, method="L-BFGS-B", bounds=[WORKSPACE["theta"], WORKSPACE["psi"]],
+                   jac=equations == "derived", options={"ftol": 1e-15, "gtol": 1e-12})
+    return float(min(res.fun, np.nanmin(q)))
+
+
+def median_bound(geometry: TriceptGeometry, *, c_median: float = TABLE1["c"]["median"], c_precision: float = 5e-5,
+                 equations: str = "derived", passive_leg: str = "fixed", grid: int = 41,
+                 offsets: int = 27) -> "pd.DataFrame":
+    r"""The smallest leg-length medians any trajectory in the workspace box can have, given the
+    median of c.
+
+    If every leg grows with c over the box (``∂q_i/∂c > 0``), a median of c equal to ``c₀``
+    bounds the median of each leg from below, for *any* trajectory of an even number ``n`` of
+    samples in the box. With ``c₍ₖ₎ = c₀ − δ`` and ``c₍ₖ₊₁₎ = c₀ + δ`` the middle order
+    statistics (``k = n/2``), ``k + 1`` rows have ``c ≥ c₀ − δ`` and ``k`` rows ``c ≥ c₀ + δ``,
+    so
+
+    .. math::
+        \operatorname{median} q_i \ge \min_{0 \le δ \le δ_{max}}
+        \tfrac12\left[m_i(c_0 - δ) + m_i(c_0 + δ)\right],\qquad
+        m_i(c) = \min_{θ, ψ \in \text{box}} q_i(θ, ψ, c).
+
+    (With ``δ = 0``, the bound is ``m_i(c₀)``: at least ``k + 1`` rows at ``c ≥ c₀``.) The
+    printed ``c₀`` is taken ``c_precision`` lower, the half unit of its column's last digit.
+
+    Parameters
+    ----------
+    geometry : TriceptGeometry
+    c_median : float
+        The median of c [mm]; Table 1's 530 by default.
+    grid : int
+        θ, ψ scan per c (then polished) and the ``grid``³ scan of ``∂q/∂c`` over the box.
+    offsets : int
+        Values of δ scanned in [0, δ_max], δ_max = the distance of ``c₀`` to the nearer box end.
+
+    Returns
+    -------
+    DataFrame
+        One row per leg: ``min dq/dc`` over the box, ``bound [mm]`` (NaN where the legs do not
+        grow with c everywhere, so no bound is proven), ``at δ [mm]``, ``printed median [mm]``,
+        ``printed − bound [mm]`` and ``reachable`` (the printed median at or above the bound).
+    """
+    import pandas as pd
+
+    _check_options(equations, passive_leg)
+    geometry = check_geometry(geometry)
+    lo_c, hi_c = WORKSPACE["c"]
+    c_median = check_real(c_median, "c_median", minimum=lo_c, maximum=hi_c)
+    c_precision = check_real(c_precision, "c_precision", minimum=0.0, maximum=1.0)
+    grid = check_count(grid, "grid", minimum=3, maximum=200)
+    offsets = check_count(offsets, "offsets", minimum=1, maximum=1000)
+    c0 = c_median - c_precision
+    th = np.linspace(*WORKSPACE["theta"], grid)
+    box = np.array(np.meshgrid(th, th, np.linspace(lo_c, hi_c, grid), indexing="ij")).reshape(3, -1).T
+    if equations == "derived":
+        dq_dc = jacobian(box, geometry, passive_leg=passive_leg)[:, :, 2]
+    else:
+        h = 1e-4
+        dq_dc = (leg_lengths(box + [0, 0, h], geometry, equations=equations, passive_leg=passive_leg)
+                 - leg_lengths(box - [0, 0, h], geometry, equations=equations, passive_leg=passive_leg)) / (2 * h)
+    deltas = np.linspace(0.0, max(min(c0 - lo_c, hi_c - c0), 0.0), offsets)
+    rows = []
+    for leg in range(3):
+        slope = float(np.nanmin(dq_dc[:, leg]))
+        if slope > 0:
+            pairs = [0.5 * (_min_over_angles(geometry, c0 - dl, leg, equations, passive_leg, grid)
+                            + _min_over_angles(geometry, c0 + dl, leg, equations, passive_leg, grid))
+                     for dl in deltas]
+            k = int(np.argmin(pairs))
+            bound, at = float(pairs[k]), float(deltas[k])
+        else:
+            bound = at = float("nan")
+        printed = float(printed_medians()[leg])
+        rows.append({"leg": f"q{leg + 1}", "min dq/dc": slope, "bound [mm]": bound, "at δ [mm]": at,
+                     "printed median [mm]": printed, "printed − bound [mm]": printed - bound,
+                     "reachable": bool(not printed < bound)})
+    return pd.DataFrame(rows)
 
 
 def singularity_report(geometry: TriceptGeometry, *, passive_leg: str = "fixed", grid: int = 41) -> dict:
@@ -270,4 +414,63 @@ def candidates_table(fits: list[GeometryFit], poses, *, equations: str = "derive
             "Δ median q1 [mm]": np.median(q[:, 0]) - TABLE1["q1"]["median"],
             "Δ var q1 [mm²]": q[:, 0].var(ddof=1) - 1e3 * TABLE1["q1"]["variance"],
         })
+    return pd.DataFrame(rows)
+
+
+def _table1_cells() -> list[tuple[str, str, float, float, str]]:
+    # (row, statistic, value, precision, how it is read): every cell of Table 1, misprints read
+    # as trajectory.printed_table_flags reads them; the precision is half a unit of the last
+    # printed digit (of the column's other cells where a cell prints none, as "0" and "530").
+    span = THETA_RANGE[1] - THETA_RANGE[0]
+    cells = []
+    for row in TABLE_ROWS:
+        for stat in TABLE_COLUMNS:
+            value, read = TABLE1[row][stat], "as printed"
+            if row in ("theta", "psi") and stat == "variance":
+                value, read = TABLE2[row]["variance"] * span**2, "Table 2's variance × range² (Table 1 prints 0)"
+            elif row == "q2" and stat == "max":
+                value, read = 664.9422, "read 664.9422 (printed 6649422)"
+            elif row in ("q1", "q2") and stat == "variance":
+                value, read = value * 1e3, f"read in thousands (printed {value})"
+            elif row == "q3" and stat == "variance":
+                value, read = 2686.7, "read 2686.7 (printed 26.86.7)"
+            if row in ("theta", "psi") and stat == "variance":
+                precision = 5e-5 * span**2
+            elif stat == "variance":
+                precision = 0.05
+            elif (row, stat) == ("q3", "mean"):
+                precision = 5e-4  # printed 562.321
+            else:
+                precision = 5e-5
+            cells.append((row, stat, float(value), float(precision), read))
+    return cells
+
+
+#: Every cell of Table 1 as the reconstruction fits it: ``(row, statistic, value, precision,
+#: reading)``; the precision is half a unit of the last printed digit.
+TABLE1_CELLS = tuple(_table1_cells())
+
+
+def table1_residuals(poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed") -> "pd.DataFrame":
+    """Every cell of Table 1 regenerated from ``poses`` and ``geometry``, minus the printed value
+    (as :data:`TABLE1_CELLS` reads it), also in units of its printed precision.
+
+    Returns
+    -------
+    DataFrame
+        Columns ``row, statistic, printed, ours, residual, precision, in precisions, reading``.
+    """
+    import pandas as pd
+
+    from .trajectory import statistics_table
+
+    poses = check_poses(poses)
+    geometry = check_geometry(geometry)
+    q = inverse_kinematics(poses, geometry, passive_leg=passive_leg)
+    table = statistics_table(np.hstack([poses, q]))
+    rows = []
+    for row, stat, value, precision, read in TABLE1_CELLS:
+        ours = float(table.loc[row, stat])
+        rows.append({"row": row, "statistic": stat, "printed": value, "ours": ours, "residual": ours - value,
+                     "precision": precision, "in precisions": (ours - value) / precision, "reading": read})
     return pd.DataFrame(rows)

@@ -41,6 +41,12 @@ __all__ = [
     "minmax_scaler",
     "mapminmax",
     "printed_table_flags",
+    "STROKES",
+    "STROKE_SEGMENTS",
+    "stroke_segments",
+    "stroke_trajectory",
+    "whole_counts",
+    "chapters_stroke_counts",
 ]
 
 _T = THETA_RANGE[1]
@@ -397,3 +403,108 @@ def printed_table_flags(tolerance: float = 2e-3) -> pd.DataFrame:
                 flags.append(("2", row, stat, str(TABLE2[row][stat]), round(value, 4),
                               f"contradicts Table 1: normalizing its {stat} gives {value:.4f}"))
     return pd.DataFrame(flags, columns=["table", "row", "statistic", "printed", "implied", "reason"])
+
+
+#: The strokes of the reconstruction family: each runs home → end → opposite end → home
+#: through the centre of the box, along an axis (c, θ, ψ), a diagonal of a face (θψ, θc, ψc)
+#: or a diagonal of the box. The value is the first end's offset from home, in units of the
+#: box's half ranges (θ, ψ, c).
+STROKES = {
+    "c": (0, 0, 1), "theta": (1, 0, 0), "psi": (0, 1, 0),
+    "theta+psi": (1, 1, 0), "theta-psi": (1, -1, 0),
+    "theta+c": (1, 0, 1), "theta-c": (1, 0, -1), "psi+c": (0, 1, 1), "psi-c": (0, 1, -1),
+    "box +++": (1, 1, 1), "box +-+": (1, -1, 1), "box ++-": (1, 1, -1), "box +--": (1, -1, -1),
+}
+
+#: The five free counts of each stroke, in order: the move out, the dwell at the first end, the
+#: move across, the dwell at the opposite end, the move home. With one dwell at home first, a
+#: member of the family is ``1 + 5·len(STROKES)`` non-negative sample counts.
+STROKE_SEGMENTS = ("out", "dwell +", "across", "dwell −", "home")
+
+
+def _stroke_ends(name: str) -> tuple[np.ndarray, np.ndarray]:
+    half = np.array([_T, PSI_RANGE[1], (_HI - _LO) / 2])
+    end = np.array(HOME) + np.array(STROKES[name], dtype=float) * half
+    return end, 2 * np.array(HOME) - end
+
+
+def stroke_segments(counts, fine: int | None = None) -> list[np.ndarray]:
+    """The poses of each segment of the stroke family, for ``1 + 5·len(STROKES)`` counts.
+
+    Segment 0 is the dwell at home; then, per stroke of :data:`STROKES`, the segments of
+    :data:`STROKE_SEGMENTS`. A move of ``n`` samples is the minimum-jerk profile at
+    ``τ = 1/n, …, 1``; a dwell repeats its pose. ``fine``: sample every move on that many
+    points and every dwell on one, whatever the counts (the continuous relaxation of a fit);
+    ``counts`` are then only checked.
+
+    Raises
+    ------
+    ValueError
+        If ``counts`` has the wrong length or a count is negative (or, without ``fine``, not whole).
+    """
+    n_seg = 1 + len(STROKE_SEGMENTS) * len(STROKES)
+    counts = check_numbers(counts, "counts")
+    if counts.shape != (n_seg,):
+        raise ValueError(f"counts must have {n_seg} entries (home dwell, then 5 per stroke), got shape {counts.shape}")
+    if counts.min() < 0:
+        raise ValueError(f"counts must be >= 0, got {counts.min()!r}")
+    if fine is None and not np.array_equal(counts, np.round(counts)):
+        raise ValueError("counts must be whole numbers of samples")
+    home = np.array(HOME)
+    out = [np.repeat(home[np.newaxis], 1 if fine else int(counts[0]), axis=0)]
+    for k, name in enumerate(STROKES):
+        end, opposite = _stroke_ends(name)
+        path = ((home, end), end, (end, opposite), opposite, (opposite, home))
+        for j, piece in enumerate(path):
+            n = fine or int(counts[1 + 5 * k + j])
+            if isinstance(piece, tuple):
+                if fine and j in (0, 2, 4):
+                    n = fine * (2 if j == 2 else 1)
+                if n == 0:
+                    out.append(np.empty((0, 3)))
+                    continue
+                tau = np.arange(1, n + 1) / n
+                out.append(piece[0] + minimum_jerk(tau)[:, np.newaxis] * (piece[1] - piece[0]))
+            else:
+                out.append(np.repeat(piece[np.newaxis], 1 if fine else n, axis=0))
+    return out
+
+
+def stroke_trajectory(counts) -> Trajectory:
+    """A member of the stroke family: whole sample counts (see :func:`stroke_segments`)."""
+    pieces = stroke_segments(counts)
+    sizes = np.array([len(p) for p in pieces])
+    return Trajectory(poses=np.vstack(pieces), segment_starts=np.concatenate([[0], np.cumsum(sizes)[:-1]]))
+
+
+def whole_counts(counts, total: int = N_SAMPLES) -> np.ndarray:
+    """Non-negative real counts scaled to sum to ``total`` and rounded by largest remainder
+    (a zero stays zero)."""
+    counts = check_numbers(counts, "counts")
+    total = check_count(total, "total")
+    if counts.ndim != 1 or counts.min() < 0 or not counts.sum() > 0:
+        raise ValueError("counts must be a 1-D array of values >= 0 with a positive sum")
+    raw = counts * total / counts.sum()
+    whole = np.floor(raw).astype(int)
+    order = np.argsort(-(raw - whole), kind="stable")
+    whole[order[: total - whole.sum()]] += 1
+    return whole
+
+
+def chapters_stroke_counts() -> np.ndarray:
+    """The chapters' trajectory (:func:`paper_trajectory`) as a member of the stroke family.
+
+    Its five strokes (c, θ, ψ and two box diagonals) are strokes of :data:`STROKES`, its six
+    home dwells add up to the family's one (the order of the samples changes, none of their
+    statistics). The second diagonal runs from (θ, ψ, c) = (+, −, −) to (−, +, +): the family's
+    ``"box +--"`` stroke with the three counts of its moves as they are.
+    """
+    d = DURATIONS
+    counts = np.zeros(1 + 5 * len(STROKES), dtype=int)
+    counts[0] = d[0::6].sum()  # the six home dwells (segments 0, 6, 12, …, 30)
+    names = list(STROKES)
+    for j, name in enumerate(("c", "theta", "psi", "box +++", "box +--")):
+        k = 1 + 5 * names.index(name)
+        # move out, dwell, move across, dwell, move home: segments 6j+1 … 6j+5
+        counts[k: k + 5] = d[6 * j + 1: 6 * j + 6]
+    return counts
