@@ -109,3 +109,21 @@ def test_table1_residuals_every_cell():
     assert cell.loc[("q1", "median"), "residual"] == pytest.approx(0.4203, abs=1e-3)
     assert cell.loc[("q1", "variance"), "printed"] == pytest.approx(2686.8)
     np.testing.assert_allclose(t["in precisions"], t["residual"] / t["precision"])
+
+
+def test_median_bound_finding_both_sides():
+    import pandas as pd
+
+    def table(bound):
+        printed = rec.printed_medians()
+        return pd.DataFrame({"bound [mm]": bound, "printed − bound [mm]": printed - bound,
+                             "reachable": ~(printed < bound)})
+
+    above = rec.median_bound_finding({"A": table(np.array([566.2, 566.2, 566.2]))})
+    assert "no trajectory in the box" in above and "does not rule" not in above
+    below = rec.median_bound_finding({"B": table(np.array([560.0, 560.0, 560.0]))})
+    assert "no trajectory" not in below and "does not rule them out under B" in below
+    none = rec.median_bound_finding({"C": table(np.array([np.nan] * 3))})
+    assert "no bound" in none
+    with pytest.raises(ValueError, match="bounds"):
+        rec.median_bound_finding({})

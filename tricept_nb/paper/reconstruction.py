@@ -36,6 +36,7 @@ __all__ = [
     "median_bound",
     "TABLE1_CELLS",
     "table1_residuals",
+    "median_bound_finding",
 ]
 
 #: The two forms of Eqs. (10)–(12) :func:`leg_lengths` evaluates.
@@ -474,3 +475,34 @@ def table1_residuals(poses, geometry: TriceptGeometry, *, passive_leg: str = "fi
         rows.append({"row": row, "statistic": stat, "printed": value, "ours": ours, "residual": ours - value,
                      "precision": precision, "in precisions": (ours - value) / precision, "reading": read})
     return pd.DataFrame(rows)
+
+
+def median_bound_finding(bounds: dict) -> str:
+    """What :func:`median_bound` says for each geometry: the sentence chosen by the numbers.
+
+    Parameters
+    ----------
+    bounds : dict of str to DataFrame
+        Per geometry label, its :func:`median_bound` table.
+    """
+    if not isinstance(bounds, dict) or not bounds:
+        raise ValueError(f"bounds={bounds!r:.80} must be a non-empty dict of median_bound tables")
+    ruled_out, open_ = [], []
+    for label, t in bounds.items():
+        if t["bound [mm]"].isna().any():
+            open_.append(f"{label} (a leg does not grow with c everywhere: no bound)")
+        elif t["reachable"].all():
+            open_.append(f"{label} (bounds {t['bound [mm]'].min():.4f}–{t['bound [mm]'].max():.4f} mm, below the "
+                         "printed medians)")
+        else:
+            gap = -t["printed − bound [mm]"].max()
+            ruled_out.append(f"{label} (bounds {t['bound [mm]'].min():.4f}–{t['bound [mm]'].max():.4f} mm; the "
+                             f"printed medians lie {gap:.2f}–{-t['printed − bound [mm]'].min():.2f} mm below)")
+    text = []
+    if ruled_out:
+        text.append("With c's median at 530 mm, **no trajectory in the box** reaches Table 1's leg medians under "
+                    + "; ".join(ruled_out) + ": for these geometries the printed c median and the printed q "
+                    "medians contradict each other.")
+    if open_:
+        text.append("The bound does not rule them out under " + "; ".join(open_) + ".")
+    return " ".join(text)
