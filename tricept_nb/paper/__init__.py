@@ -16,8 +16,8 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     ],
     "reconstruction": [
         "EXTREME_NAMES", "GeometryFit", "START_GRID", "TABLE1_CELLS", "candidates_table", "fit_geometry",
-        "leg_length_extremes", "leg_lengths", "median_bound", "printed_extremes", "printed_medians",
-        "median_bound_finding", "singularity_report", "table1_residuals"
+        "leg_length_extremes", "leg_lengths", "median_bound", "median_bound_finding", "printed_extremes",
+        "printed_medians", "singularity_report", "table1_residuals"
     ],
     "trajectory": [
         "DURATIONS", "HOME", "STROKES", "STROKE_SEGMENTS", "Trajectory", "WAYPOINTS", "chapters_stroke_counts",
