@@ -41,3 +41,14 @@ def test_a_planted_disagreement_is_found(tmp_path):
     found = ext.disagreements(copy)
     assert any("headline row" in f for f in found), found
     assert any("count line says" in f for f in found), found
+
+
+def test_every_chapter_is_in_the_book_once_in_order():
+    import re
+
+    toc = (ROOT / "book" / "_toc.yml").read_text()
+    listed = re.findall(r"file: chapters/(\S+)", toc)
+    chapters = sorted(p.stem for p in (ROOT / "notebooks").glob("*.ipynb"))
+    assert sorted(listed) == chapters and len(set(listed)) == len(listed)
+    # Numbered in book order: the files' numbers rise down the table of contents.
+    assert [int(name[:2]) for name in listed] == sorted(int(name[:2]) for name in listed)
