@@ -757,7 +757,7 @@ FROM_RESULTS = {
     "text": {"word_list"},
     "report": {"equation_rows", "table_rows", "network_ranges", "toolbox_repeats", "rbf_rows", "beyond_rows",
                "report_rows", "headline_table"},
-    "experiments": {"fraction_holds"},
+    "experiments": {"fraction_holds", "scaling_table"},
     "scaled": {"free_variables", "rbf_rounding_bound"},
     "rounding": {"distribution_table", "paper_side", "side_verdict", "seed_spread", "repeat_pick_summary",
                  "plateau_distribution", "distribution_sentence", "distribution_verdicts", "plateau_holds",

@@ -21,15 +21,18 @@ def test_error_distribution_verdict_on_both_sides():
 
 def test_mlp_seed_verdict_on_both_sides():
     scalings = pd.DataFrame({"jacobian_scaling": ["mean", "mean", "sum"], "data": ["normalized", "real", "real"],
-                             "paper MSE": [1e-8, 1e-3, 1e-3], "test MSE min": [5e-9, 2e-3, 1e-4],
-                             "test MSE max": [2e-8, 5e-3, 5e-4]})
+                             "paper MSE": [1e-8, 1e-3, 1e-3], "train 5 %": [5e-9, 2e-3, 1e-6],
+                             "train 95 %": [2e-8, 5e-3, 5e-3], "paper lies": ["inside", "below", "inside"],
+                             "verdict": ["reproduced", "differs", "not testable"]})
     comparison = pd.DataFrame({"train MSE (median)": [1.0, 2.0], "test MSE (median)": [1.1, 2.0]})
-    text = findings.mlp_seed_verdict(scalings, 5, 38, 3372, comparison)
-    assert "- Normalized data, scaling mean: test MSE 5e-09 – 2e-08 over 5 seeds; the paper's 1e-08 lies inside" in text
-    assert "the paper's 0.001 lies below that range." in text and "lies above that range." in text
-    assert "there is no overfitting with 38 weights and 3372 training rows" in text
+    text = findings.mlp_seed_verdict(scalings, 5, 38, 4095, comparison)
+    assert ("- Normalized data, scaling mean: training MSE 5–95 % 5e-09 – 2e-08 over 5 seeds; the paper's 1e-08 "
+            "lies inside that band: **reproduced**.") in text
+    assert "the paper's 0.001 lies below that band: **differs**." in text
+    assert "lies inside that band: **not testable** (the band spans more than a factor 10)." in text
+    assert "no overfitting with 38 weights and 4095 rows of training and validation data" in text
     comparison["test MSE (median)"] = [3.0, 2.0]
-    text = findings.mlp_seed_verdict(scalings.iloc[:1], 1, 38, 3372, comparison)
+    text = findings.mlp_seed_verdict(scalings.iloc[:1], 1, 38, 4095, comparison)
     assert "over 1 seed;" in text and "no overfitting" not in text and "by up to 3 times" in text
 
 

@@ -26,7 +26,7 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "RBF_VARIANTS", "RunResult", "SECTION_4_4_CLAIMS", "Split", "comparison_table", "error_fractions",
         "fraction_holds", "fractions_table", "input_repeats", "make_split", "performance_curves", "rbf_curves",
         "rbf_plateau", "rbf_range_table", "rbf_range_verdicts", "rbf_variant_runs", "run_mlp", "run_rbf", "run_seeds",
-        "seed_summary"
+        "scaling_table", "seed_summary"
     ],
     "findings": [
         "ROUNDING_FACTOR", "dense_agreement_finding", "error_distribution_verdict", "mlp_seed_verdict"

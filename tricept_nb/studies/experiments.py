@@ -19,7 +19,7 @@ from ..nets.rbf import NEWRB_PARAMS, NewRBRegressor
 from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS, dividerand
 from ..paper.printed import MLP, RBF
 from ..paper.trajectory import minmax_scaler
-from ..paper.verdicts import claim_verdict
+from ..paper.verdicts import BAND, band_side, claim_verdict, judge
 from ..validation import (
     ParameterTypeError,
     check_array,
@@ -36,7 +36,7 @@ from ..validation import (
 __all__ = ["Split", "make_split", "RunResult", "run_mlp", "run_rbf", "run_seeds", "seed_summary",
            "RBF_VARIANTS", "rbf_variant_runs", "rbf_curves", "rbf_range_table", "rbf_plateau", "performance_curves",
            "input_repeats", "rbf_range_verdicts",
-           "comparison_table", "error_fractions", "fractions_table", "fraction_holds", "SECTION_4_4_CLAIMS"]
+           "comparison_table", "error_fractions", "fractions_table", "fraction_holds", "scaling_table", "SECTION_4_4_CLAIMS"]
 
 
 @dataclass(frozen=True)
@@ -314,6 +314,38 @@ def comparison_table(results: list[RunResult]) -> pd.DataFrame:
             "max |error| mm (median)": row[("max_abs_error_mm", "median")],
             "test / paper": row[("test_mse", "median")] / paper,
         })
+    return pd.DataFrame(rows)
+
+
+def scaling_table(by_scaling: dict) -> pd.DataFrame:
+    """The MLP's training MSE against the paper's, per trainlm damping scaling and kind of data:
+    its median and 5–95 % band over the seeds, the side of the band the paper's value lies on,
+    the verdict by the report's one rule (:func:`~tricept_nb.paper.verdicts.judge`), and the
+    test MSE's median beside it.
+
+    Parameters
+    ----------
+    by_scaling : dict of str to list of RunResult
+        The MLP runs of :func:`run_seeds` per scaling name (at least 4 seeds each).
+    """
+    if not isinstance(by_scaling, dict) or not by_scaling:
+        raise ParameterTypeError("by_scaling must be a non-empty dict of scaling name to the runs of run_seeds")
+    printed = {"normalized": MLP["mse_normalized"], "real": MLP["mse_real"]}
+    rows = []
+    for name, results in by_scaling.items():
+        results = check_results(results, f"by_scaling[{name!r}]")
+        for data in ("normalized", "real"):
+            train = [float(r.train_mse) for r in results if r.network == "MLP" and r.data == data]
+            if not train:
+                continue
+            test = [float(r.test_mse) for r in results if r.network == "MLP" and r.data == data]
+            lo, hi = (float(q) for q in np.quantile(train, BAND))
+            paper = printed[data]
+            rows.append({"jacobian_scaling": name, "data": data, "paper MSE": paper,
+                         "train MSE (median)": float(np.median(train)), "train 5 %": lo, "train 95 %": hi,
+                         "paper lies": band_side(paper, train), "verdict": judge(
+                             {"kind": "band", "printed": paper, "runs": train}),
+                         "test MSE (median)": float(np.median(test)), "seeds": len(train)})
     return pd.DataFrame(rows)
 
 

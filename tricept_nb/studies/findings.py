@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..paper.verdicts import REPRODUCED
+from ..paper.verdicts import MAX_BAND_RATIO, NOT_TESTABLE, REPRODUCED
 from ..text import word_list
 
 __all__ = ["ROUNDING_FACTOR", "dense_agreement_finding", "error_distribution_verdict", "mlp_seed_verdict"]
@@ -58,15 +58,16 @@ def error_distribution_verdict(fractions: pd.DataFrame, errors: dict, *, centred
 
 def mlp_seed_verdict(scalings: pd.DataFrame, n_seeds: int, n_weights: int, n_train: int, comparison: pd.DataFrame,
                      *, overfit: float = 2.0) -> str:
-    """Chapter 3's verdict: where the paper's MSE lies against the range over the seeds, per
-    data kind and damping scaling, and whether the test error matches the training error.
+    """Chapter 3's verdict: where the paper's MSE lies against the band of our training MSEs,
+    per data kind and damping scaling, with the report's verdict; and whether the test error
+    matches the training error.
 
     Parameters
     ----------
     scalings : DataFrame
-        Columns ``jacobian_scaling``, ``data``, ``paper MSE``, ``test MSE min``, ``test MSE max``.
+        :func:`tricept_nb.studies.experiments.scaling_table`.
     n_seeds, n_weights, n_train : int
-        The seeds run, the network's weights, the training rows.
+        The seeds run, the network's weights, the rows it trains on (training and validation).
     comparison : DataFrame
         :func:`tricept_nb.studies.experiments.comparison_table` (``train MSE (median)`` and
         ``test MSE (median)``): the test error matches the training error where their ratio is
@@ -74,15 +75,18 @@ def mlp_seed_verdict(scalings: pd.DataFrame, n_seeds: int, n_weights: int, n_tra
     """
     lines = []
     for r in scalings.to_dict("records"):
-        lo, hi, paper = r["test MSE min"], r["test MSE max"], r["paper MSE"]
-        side = "inside" if lo <= paper <= hi else ("below" if paper < lo else "above")
-        lines.append(f"- {r['data'].capitalize()} data, scaling {r['jacobian_scaling']}: test MSE {lo:.2g} – {hi:.2g} "
-                     f"over {n_seeds} seed{'s' if n_seeds != 1 else ''}; the paper's {paper:g} lies {side} that range.")
+        where = {"inside": "inside", "at the edge": "at the edge of", "below": "below", "above": "above"}[r["paper lies"]]
+        lines.append(f"- {r['data'].capitalize()} data, scaling {r['jacobian_scaling']}: training MSE 5–95 % "
+                     f"{r['train 5 %']:.2g} – {r['train 95 %']:.2g} over {n_seeds} seed{'s' if n_seeds != 1 else ''}; "
+                     f"the paper's {r['paper MSE']:g} lies {where} that band: **{r['verdict']}**"
+                     + (f" (the band spans more than a factor {MAX_BAND_RATIO:g})." if r["verdict"] == NOT_TESTABLE
+                        else "."))
     ratio = (comparison["test MSE (median)"] / comparison["train MSE (median)"]).max()
+    rows = f"{n_train} rows of training and validation data (dividerand's 70 % and 15 %)"
     fit = ("The test error matches the training error (medians over the seeds): there is no overfitting with "
-           f"{n_weights} weights and {n_train} training rows." if ratio <= overfit else
+           f"{n_weights} weights and {rows}." if ratio <= overfit else
            f"The test error exceeds the training error by up to {ratio:.2g} times (medians over the seeds): "
-           f"{n_weights} weights overfit {n_train} training rows.")
+           f"{n_weights} weights overfit {rows}.")
     return ("\n".join(lines) + "\n\n" + fit + " The spread over seeds comes from LM landing in different local minima; "
             "the paper reports one run. Chapter 7 shows how this agreement rests on the near-point platform, by "
             "training the same network on other geometries.")
