@@ -25,11 +25,20 @@ export RERUN
 
 install: $(STAMP)
 
-$(STAMP): environment.txt pyproject.toml
+# The venv's own pip (23.2 with Python 3.11) resolves environment.txt in twice the time of a
+# current one, so the venv gets this pip first. pip byte-compiles every file it installs, on one
+# core; instead, all but the packages' own test suites are compiled once on every core (Python
+# would compile the rest on first import, but not keep it where PYTHONDONTWRITEBYTECODE is set).
+# The editable install runs with -qq: pip 26 passes on setuptools' warning that it is editable.
+PIP_VERSION := 26.3.1
+PIP_INSTALL = $(BIN)/python -m pip install --quiet --disable-pip-version-check --no-compile
+$(STAMP): environment.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -c '' 2>/dev/null || { echo "need python3.13, 3.12 or 3.11 on PATH (or make PYTHON=...)"; exit 1; }
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(PIP_INSTALL) pip==$(PIP_VERSION)
+	$(PIP_INSTALL) -r environment.txt -c constraints.txt
+	$(BIN)/python -m compileall -q -j0 -x '/tests?/' $(VENV)/lib >/dev/null
+	$(PIP_INSTALL) --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (tricept-nb)" >/dev/null
 	touch $(STAMP)
 
@@ -77,7 +86,7 @@ book-render: install
 	@rm -rf book/chapters && mkdir -p book/chapters
 	cp $(EXECUTED) book/chapters/
 	@key=$$({ echo "$(JB_FLAGS)"; find book tricept_nb -path book/_build -prune -o -name __pycache__ -prune \
-	    -o -type f -print | LC_ALL=C sort | xargs sha256sum; sha256sum environment.txt pyproject.toml; } | sha256sum); \
+	    -o -type f -print | LC_ALL=C sort | xargs sha256sum; sha256sum environment.txt constraints.txt pyproject.toml; } | sha256sum); \
 	if [ -z "$(RERUN)" ] && [ "$$(cat $(BOOK_STAMP) 2>/dev/null)" = "$$key" ]; then \
 	  echo "book: built from the same sources before, not built again (RERUN=1 rebuilds)"; \
 	else rm -rf book/_build && $(BIN)/jupyter-book build book $(JB_FLAGS) && echo "$$key" > $(BOOK_STAMP); fi
