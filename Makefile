@@ -74,7 +74,7 @@ nbval: install
 	@$(MAKE) --no-print-directory -j$(JOBS) $(NBVAL)
 
 nbval-%: FORCE
-	@$(BIN)/python -m pytest -p no:cacheprovider --nbval notebooks/$*.ipynb --nbval-sanitize-with notebooks/sanitize.cfg \
+	@$(BIN)/python -m pytest -p no:cacheprovider -p nbval --nbval notebooks/$*.ipynb --nbval-sanitize-with notebooks/sanitize.cfg \
 	  -q --no-header 2>&1 | sed "s|^|$*: |"; test $${PIPESTATUS[0]} -eq 0
 
 # Render the executed notebooks from build/notebooks (run `make notebooks` first). The book is
