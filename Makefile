@@ -21,7 +21,7 @@ export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # RERUN=1: execute every notebook, build the book and run every check, whatever ran before.
 export RERUN
 
-.PHONY: install test test-unit test-book test-html test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
+.PHONY: install test test-steps test-unit test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -55,7 +55,7 @@ notebooks: install
 
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
 	@echo "run $< -> $@"
-	@$(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
+	@mkdir -p $(@D) && $(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
 
 # The report after every other chapter (it reads their results).
@@ -95,32 +95,45 @@ book: notebooks
 	@$(MAKE) --no-print-directory book-render JB_FLAGS=--quiet
 	@echo "The book is at $(CURDIR)/book/_build/html/index.html"
 
-# make test: the unit tests beside the chain notebooks -> their outputs -> README -> book ->
-# its checks (they share nothing). Each check runs once per set of inputs, as a build system
-# caches test results (tests/once.py: the working tree, the build outputs it reads, the
-# environment): a check whose inputs have not changed since it passed says so and is not run
-# again, nor is an unchanged notebook executed or an unchanged book built. RERUN=1 runs all.
-# The notebooks run once; their outputs are compared with the committed ones as nbval compares
-# them (tests/outputs_check.py), without executing them a second time.
+# make test: the notebooks -> their outputs -> README -> book -> its checks, and beside them
+# the JupyterLab check and the unit tests (they share nothing). Each check runs once
+# per set of inputs, as a build system caches test results (tests/once.py: the working tree,
+# the build outputs it reads, the environment): a check whose inputs have not changed since it
+# passed says so and is not run again, nor is an unchanged notebook executed or an unchanged
+# book built. RERUN=1 runs all. The notebooks run once; their outputs are compared with the
+# committed ones as nbval compares them (tests/outputs_check.py), without executing them a
+# second time.
 ONCE = $(BIN)/python tests/once.py
 test: install
-	@$(MAKE) --no-print-directory -j2 test-unit test-book
+	@$(MAKE) --no-print-directory -j2 test-steps
 	@echo "make test: all checks passed"
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
+
+# make test's steps, on two job slots: the unit tests beside the chapters from the start; the
+# report (it reads the other chapters' results) -> their outputs compared -> README -> book ->
+# browser check, with the JupyterLab check (it runs chapter 1 live from its source) beside the
+# report and the first of those steps, and the book's HTML checks beside the browser check.
+# These orderings hold only within make test: each step also runs alone (make test-lab, ...).
+ifneq ($(filter test-steps,$(MAKECMDGOALS)),)
+test-lab: $(filter-out $(REPORT),$(EXECUTED))
+test-outputs: $(EXECUTED)
+test-readme: test-outputs
+test-book-render: test-readme
+test-browser-check test-book-checks: test-book-render
+endif
+test-steps: test-unit test-browser-check test-book-checks test-lab
 
 test-unit: install
 	@$(ONCE) unit -- $(BIN)/python -m pytest tests
 
-# After the notebooks: their outputs, the README and the book, beside the JupyterLab check
-# (which runs chapter 1 live from its source and needs nothing built).
-test-book: notebooks
-	@$(MAKE) --no-print-directory -j2 test-html test-lab
-
-test-html: install
+test-outputs: install
 	@$(ONCE) outputs --input $(BUILD)/notebooks -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
+
+test-readme: install
 	$(BIN)/python -m tricept_nb.readme --check
+
+test-book-render: install
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
-	@$(MAKE) --no-print-directory -j2 test-book-checks test-browser-check
 
 test-lab: install
 	@$(if $(CHROMIUM),$(ONCE) lab --stat $(CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
