@@ -20,6 +20,12 @@ export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # RERUN=1: execute every notebook, build the book and run every check, whatever ran before.
 export RERUN
+# $(call begin,NAME) and $(call end,NAME): recipe lines that record when a phase of make test
+# started and ended (build/phases/NAME.start, .end), for the table it prints at its end
+# (tests/phases.py). A phase that fails keeps no end.
+PHASES := $(BUILD)/phases
+begin = @mkdir -p $(PHASES) && date +%s.%N > $(PHASES)/$(1).start
+end = @date +%s.%N > $(PHASES)/$(1).end
 
 .PHONY: install test test-steps test-unit test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
@@ -34,6 +40,7 @@ PIP_VERSION := 26.3.1
 PIP_INSTALL = $(BIN)/python -m pip install --quiet --disable-pip-version-check --no-compile
 $(STAMP): environment.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -c '' 2>/dev/null || { echo "need python3.13, 3.12 or 3.11 on PATH (or make PYTHON=...)"; exit 1; }
+	$(call begin,install)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(PIP_INSTALL) pip==$(PIP_VERSION)
 	$(PIP_INSTALL) -r environment.txt -c constraints.txt
@@ -41,6 +48,7 @@ $(STAMP): environment.txt constraints.txt pyproject.toml
 	$(PIP_INSTALL) --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (tricept-nb)" >/dev/null
 	touch $(STAMP)
+	$(call end,install)
 
 unit: install
 	$(BIN)/python -m pytest tests
@@ -54,9 +62,11 @@ notebooks: install
 	@$(MAKE) --no-print-directory -j2 $(EXECUTED)
 
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
+	$(call begin,notebook-$*)
 	@echo "run $< -> $@"
 	@mkdir -p $(@D) && $(BIN)/python -m tricept_nb.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
+	$(call end,notebook-$*)
 
 # The report after every other chapter (it reads their results).
 $(REPORT): $(filter-out $(REPORT),$(EXECUTED))
@@ -96,7 +106,8 @@ book: notebooks
 	@echo "The book is at $(CURDIR)/book/_build/html/index.html"
 
 # make test: the notebooks -> their outputs -> README -> book -> its checks, and beside them
-# the JupyterLab check and the unit tests (they share nothing). Each check runs once
+# the JupyterLab check and the unit tests (they share nothing); at its end, also when a step
+# failed, a table of its phases with their wall seconds (tests/phases.py). Each check runs once
 # per set of inputs, as a build system caches test results (tests/once.py: the working tree,
 # the build outputs it reads, the environment): a check whose inputs have not changed since it
 # passed says so and is not run again, nor is an unchanged notebook executed or an unchanged
@@ -104,8 +115,13 @@ book: notebooks
 # committed ones as nbval compares them (tests/outputs_check.py), without executing them a
 # second time.
 ONCE = $(BIN)/python tests/once.py
-test: install
-	@$(MAKE) --no-print-directory -j2 test-steps
+test:
+	@rm -rf $(PHASES)
+	$(call begin,test)
+	@$(MAKE) --no-print-directory install
+	@$(MAKE) --no-print-directory -j2 test-steps || { $(BIN)/python -S tests/phases.py; exit 1; }
+	$(call end,test)
+	@$(BIN)/python -S tests/phases.py
 	@echo "make test: all checks passed"
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
 
@@ -124,26 +140,40 @@ endif
 test-steps: test-unit test-browser-check test-book-checks test-lab
 
 test-unit: install
+	$(call begin,unit)
 	@$(ONCE) unit -- $(BIN)/python -m pytest tests
+	$(call end,unit)
 
 test-outputs: install
+	$(call begin,outputs)
 	@$(ONCE) outputs --input $(BUILD)/notebooks -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
+	$(call end,outputs)
 
 test-readme: install
+	$(call begin,readme)
 	$(BIN)/python -m tricept_nb.readme --check
+	$(call end,readme)
 
 test-book-render: install
+	$(call begin,book)
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
+	$(call end,book)
 
 test-lab: install
+	$(call begin,lab)
 	@$(if $(CHROMIUM),$(ONCE) lab --stat $(CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
+	$(call end,lab)
 
 test-book-checks: install
+	$(call begin,book-checks)
 	@$(ONCE) book-checks --input book/_build/html -- $(BOOK_CHECKS)
+	$(call end,book-checks)
 
 test-browser-check: install
+	$(call begin,browser)
 	@$(if $(CHROMIUM),CHROMIUM="$(CHROMIUM)" $(ONCE) browser --input book/_build/html --stat $(CHROMIUM) -- $(BROWSER_CHECK),\
 	  $(MAKE) --no-print-directory browser-check)
+	$(call end,browser)
 
 # The built book's HTML (tests/book_checks.py), beside the browser check below.
 BOOK_CHECKS = $(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
