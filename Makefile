@@ -11,7 +11,11 @@ NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 # The reproduction report reads the other chapters' results from the cache: it runs last, so
 # that it does not compute them a second time beside the chapters.
 REPORT := $(BUILD)/notebooks/10_report.ipynb
-EXECUTED := $(filter-out $(REPORT),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))) \
+# The chapter that takes longest (chapter 4: newrb's neuron-by-neuron fits, about 6 min) starts
+# first, so that it does not run alone at the end; make test's phase table shows each chapter's time.
+LONGEST := $(BUILD)/notebooks/04_rbf.ipynb
+EXECUTED := $(filter $(LONGEST),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))) \
+  $(filter-out $(REPORT) $(LONGEST),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))) \
   $(filter $(REPORT),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS)))
 # Tiny matrices: a multithreaded BLAS is slower than one thread on two cores.
 export OMP_NUM_THREADS := 1
@@ -125,11 +129,12 @@ test:
 	@echo "make test: all checks passed"
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
 
-# make test's steps, on two job slots: the unit tests beside the chapters from the start; the
-# report (it reads the other chapters' results) -> their outputs compared -> README -> book ->
-# browser check, with the JupyterLab check (it runs chapter 1 live from its source) beside the
-# report and the first of those steps, and the book's HTML checks beside the browser check.
-# These orderings hold only within make test: each step also runs alone (make test-lab, ...).
+# make test's steps, on two job slots: the longest chapter and the unit tests first, then the
+# other chapters as slots free; the report (it reads the other chapters' results) -> their
+# outputs compared -> README -> book -> browser check, with the JupyterLab check (it runs
+# chapter 1 live from its source) beside the report and the first of those steps, and the
+# book's HTML checks beside the browser check. These orderings hold only within make test:
+# each step also runs alone (make test-lab, ...).
 ifneq ($(filter test-steps,$(MAKECMDGOALS)),)
 test-lab: $(filter-out $(REPORT),$(EXECUTED))
 test-outputs: $(EXECUTED)
@@ -137,7 +142,7 @@ test-readme: test-outputs
 test-book-render: test-readme
 test-browser-check test-book-checks: test-book-render
 endif
-test-steps: test-unit test-browser-check test-book-checks test-lab
+test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-lab
 
 test-unit: install
 	$(call begin,unit)
