@@ -11,7 +11,11 @@ NOTEBOOKS := $(sort $(wildcard notebooks/*.ipynb))
 # The chapters in book order; the reproduction report (15) reads the other chapters' results from
 # the cache, so it runs after them (it would otherwise compute them a second time beside them).
 REPORT := $(BUILD)/notebooks/15_report.ipynb
-EXECUTED := $(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))
+# The chapter that takes longest (chapter 4: newrb's neuron-by-neuron fits, about 6 min) starts
+# first, so that it does not run alone at the end; make test's phase table shows each chapter's time.
+LONGEST := $(BUILD)/notebooks/04_rbf.ipynb
+EXECUTED := $(filter $(LONGEST),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))) \
+  $(filter-out $(LONGEST),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS)))
 # Tiny matrices: a multithreaded BLAS is slower than one thread on two cores.
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
@@ -19,18 +23,35 @@ export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
 # RERUN=1: execute every notebook, build the book and run every check, whatever ran before.
 export RERUN
+# $(call begin,NAME) and $(call end,NAME): recipe lines that record when a phase of make test
+# started and ended (build/phases/NAME.start, .end), for the table it prints at its end
+# (tests/phases.py). A phase that fails keeps no end.
+PHASES := $(BUILD)/phases
+begin = @mkdir -p $(PHASES) && date +%s.%N > $(PHASES)/$(1).start
+end = @date +%s.%N > $(PHASES)/$(1).end
 
-.PHONY: install test test-unit test-book test-html test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
+.PHONY: install test test-steps test-unit test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
 install: $(STAMP)
 
-$(STAMP): environment.txt pyproject.toml
+# The venv's own pip (23.2 with Python 3.11) resolves environment.txt in twice the time of a
+# current one, so the venv gets this pip first. pip byte-compiles every file it installs, on one
+# core; instead, all but the packages' own test suites are compiled once on every core (Python
+# would compile the rest on first import, but not keep it where PYTHONDONTWRITEBYTECODE is set).
+# The editable install runs with -qq: pip 26 passes on setuptools' warning that it is editable.
+PIP_VERSION := 26.3.1
+PIP_INSTALL = $(BIN)/python -m pip install --quiet --disable-pip-version-check --no-compile
+$(STAMP): environment.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -c '' 2>/dev/null || { echo "need python3.13, 3.12 or 3.11 on PATH (or make PYTHON=...)"; exit 1; }
+	$(call begin,install)
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -r environment.txt
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(PIP_INSTALL) pip==$(PIP_VERSION)
+	$(PIP_INSTALL) -r environment.txt -c constraints.txt
+	$(BIN)/python -m compileall -q -j0 -x '/tests?/' $(VENV)/lib >/dev/null
+	$(PIP_INSTALL) --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (tricept-nb)" >/dev/null
 	touch $(STAMP)
+	$(call end,install)
 
 unit: install
 	$(BIN)/python -m pytest tests
@@ -44,9 +65,11 @@ notebooks: install
 	@$(MAKE) --no-print-directory -j2 $(EXECUTED)
 
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
+	$(call begin,notebook-$*)
 	@echo "run $< -> $@"
-	@$(BIN)/python -m tricept_nb.pipeline.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
+	@mkdir -p $(@D) && $(BIN)/python -m tricept_nb.pipeline.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
+	$(call end,notebook-$*)
 
 # The report after every other chapter (it reads their results).
 $(REPORT): $(filter-out $(REPORT),$(EXECUTED))
@@ -64,7 +87,7 @@ nbval: install
 	@$(MAKE) --no-print-directory -j$(JOBS) $(NBVAL)
 
 nbval-%: FORCE
-	@$(BIN)/python -m pytest -p no:cacheprovider --nbval notebooks/$*.ipynb --nbval-sanitize-with notebooks/sanitize.cfg \
+	@$(BIN)/python -m pytest -p no:cacheprovider -p nbval --nbval notebooks/$*.ipynb --nbval-sanitize-with notebooks/sanitize.cfg \
 	  -q --no-header 2>&1 | sed "s|^|$*: |"; test $${PIPESTATUS[0]} -eq 0
 
 # Render the executed notebooks from build/notebooks (run `make notebooks` first). The book is
@@ -76,7 +99,7 @@ book-render: install
 	@rm -rf book/chapters && mkdir -p book/chapters
 	cp $(EXECUTED) book/chapters/
 	@key=$$({ echo "$(JB_FLAGS)"; find book tricept_nb -path book/_build -prune -o -name __pycache__ -prune \
-	    -o -type f -print | LC_ALL=C sort | xargs sha256sum; sha256sum environment.txt pyproject.toml; } | sha256sum); \
+	    -o -type f -print | LC_ALL=C sort | xargs sha256sum; sha256sum environment.txt constraints.txt pyproject.toml; } | sha256sum); \
 	if [ -z "$(RERUN)" ] && [ "$$(cat $(BOOK_STAMP) 2>/dev/null)" = "$$key" ]; then \
 	  echo "book: built from the same sources before, not built again (RERUN=1 rebuilds)"; \
 	else rm -rf book/_build && $(BIN)/jupyter-book build book $(JB_FLAGS) && echo "$$key" > $(BOOK_STAMP); fi
@@ -85,42 +108,76 @@ book: notebooks
 	@$(MAKE) --no-print-directory book-render JB_FLAGS=--quiet
 	@echo "The book is at $(CURDIR)/book/_build/html/index.html"
 
-# make test: the unit tests beside the chain notebooks -> their outputs -> README -> book ->
-# its checks (they share nothing). Each check runs once per set of inputs, as a build system
-# caches test results (tests/once.py: the working tree, the build outputs it reads, the
-# environment): a check whose inputs have not changed since it passed says so and is not run
-# again, nor is an unchanged notebook executed or an unchanged book built. RERUN=1 runs all.
-# The notebooks run once; their outputs are compared with the committed ones as nbval compares
-# them (tests/outputs_check.py), without executing them a second time.
+# make test: the notebooks -> their outputs -> README -> book -> its checks, and beside them
+# the JupyterLab check and the unit tests (they share nothing); at its end, also when a step
+# failed, a table of its phases with their wall seconds (tests/phases.py). Each check runs once
+# per set of inputs, as a build system caches test results (tests/once.py: the working tree,
+# the build outputs it reads, the environment): a check whose inputs have not changed since it
+# passed says so and is not run again, nor is an unchanged notebook executed or an unchanged
+# book built. RERUN=1 runs all. The notebooks run once; their outputs are compared with the
+# committed ones as nbval compares them (tests/outputs_check.py), without executing them a
+# second time.
 ONCE = $(BIN)/python tests/once.py
-test: install
-	@$(MAKE) --no-print-directory -j2 test-unit test-book
+test:
+	@rm -rf $(PHASES)
+	$(call begin,test)
+	@$(MAKE) --no-print-directory install
+	@$(MAKE) --no-print-directory -j2 test-steps || { $(BIN)/python -S tests/phases.py; exit 1; }
+	$(call end,test)
+	@$(BIN)/python -S tests/phases.py
 	@echo "make test: all checks passed"
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
 
+# make test's steps, on two job slots: the longest chapter and the unit tests first, then the
+# other chapters as slots free; the report (it reads the other chapters' results) -> their
+# outputs compared -> README -> book -> browser check, with the JupyterLab check (it runs
+# chapter 1 live from its source) beside the report and the first of those steps, and the
+# book's HTML checks beside the browser check. These orderings hold only within make test:
+# each step also runs alone (make test-lab, ...).
+ifneq ($(filter test-steps,$(MAKECMDGOALS)),)
+test-lab: $(filter-out $(REPORT),$(EXECUTED))
+test-outputs: $(EXECUTED)
+test-readme: test-outputs
+test-book-render: test-readme
+test-browser-check test-book-checks: test-book-render
+endif
+test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-lab
+
 test-unit: install
+	$(call begin,unit)
 	@$(ONCE) unit -- $(BIN)/python -m pytest tests
+	$(call end,unit)
 
-# After the notebooks: their outputs, the README and the book, beside the JupyterLab check
-# (which runs chapter 1 live from its source and needs nothing built).
-test-book: notebooks
-	@$(MAKE) --no-print-directory -j2 test-html test-lab
-
-test-html: install
+test-outputs: install
+	$(call begin,outputs)
 	@$(ONCE) outputs --input $(BUILD)/notebooks -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
+	$(call end,outputs)
+
+test-readme: install
+	$(call begin,readme)
 	$(BIN)/python -m tricept_nb.report.readme --check
+	$(call end,readme)
+
+test-book-render: install
+	$(call begin,book)
 	@$(MAKE) --no-print-directory book-render JB_FLAGS="-W -n --keep-going --quiet"
-	@$(MAKE) --no-print-directory -j2 test-book-checks test-browser-check
+	$(call end,book)
 
 test-lab: install
+	$(call begin,lab)
 	@$(if $(CHROMIUM),$(ONCE) lab --stat $(CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
+	$(call end,lab)
 
 test-book-checks: install
+	$(call begin,book-checks)
 	@$(ONCE) book-checks --input book/_build/html -- $(BOOK_CHECKS)
+	$(call end,book-checks)
 
 test-browser-check: install
+	$(call begin,browser)
 	@$(if $(CHROMIUM),CHROMIUM="$(CHROMIUM)" $(ONCE) browser --input book/_build/html --stat $(CHROMIUM) -- $(BROWSER_CHECK),\
 	  $(MAKE) --no-print-directory browser-check)
+	$(call end,browser)
 
 # The built book's HTML (tests/book_checks.py), beside the browser check below.
 BOOK_CHECKS = $(BIN)/python -m pytest -q -p no:cacheprovider tests/book_checks.py
