@@ -155,7 +155,7 @@ test-outputs: install
 
 test-readme: install
 	$(call begin,readme)
-	$(BIN)/python -m tricept_nb.report.readme --check
+	@$(ONCE) readme --input $(BUILD)/notebooks -- $(BIN)/python -m tricept_nb.report.readme --check
 	$(call end,readme)
 
 test-book-render: install
