@@ -35,6 +35,10 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "MACHINING_ACCURACY_MM", "Surrogate", "fk_findings", "fk_study", "newton_summary", "pose_errors",
         "singularity_bins", "surrogate_table", "train_surrogates"
     ],
+    "joint": [
+        "N_COUNTS", "SIZES", "best_members", "fit_cells", "fit_member", "joint_finding", "joint_study",
+        "member_residuals", "member_set", "member_statistics", "residuals_table", "set_spread", "unreached_cells"
+    ],
     "learning": [
         "RBF_MARGIN", "RBF_TREND", "THRESHOLDS_MM", "box_training_set", "evaluation_poses", "learning_curves",
         "learning_speed_verdict", "learning_verdict", "mlp_point", "rbf_curve", "reach_phrase", "reference_rows",
