@@ -85,3 +85,13 @@ def test_unreached_cells_name_the_bound_when_it_proves_them():
     assert J.unreached_cells(reached, 10.0).empty
     assert "every fitted cell is reached" in J.joint_finding(reached, 10.0)
     assert "1 bring" in J.joint_finding(reached, 10.0)
+
+
+def test_best_member_and_its_residuals_per_solution():
+    study = _fake_study([20.0, 0.5], 0.5, 500.0)
+    best = J.best_members(study)
+    assert best["seed"].tolist() == [1]
+    table = J.residuals_table(study)
+    assert len(table) == len(J.fit_cells()) and "S" in table
+    with pytest.raises(TypeError):
+        J.best_members({"members": None})
