@@ -35,6 +35,7 @@ sphinx:
     api_docstrings: _ext
     verdict_summary: _ext
     test_markers: _ext
+    figure_captions: _ext
   extra_extensions:
     - sphinx-mathjax-offline
     - sphinx.ext.autodoc

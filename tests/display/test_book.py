@@ -59,3 +59,39 @@ def test_rounding_level_prints_residuals_of_a_few_ulps_as_a_bound():
     assert fmt(0.2639) == "0.264" and fmt(-3e-9) == "-3e-09"
     with pytest.raises(ValueError, match="floor"):
         rounding_level(".3g", floor=0)
+
+
+def _captured(monkeypatch):
+    shown = []
+    monkeypatch.setattr("IPython.display.display", lambda obj, raw=False: shown.append((obj, raw)))
+    return shown
+
+
+def test_show_figure_describes_the_figure_and_captions_it_with_its_download_link(monkeypatch, tmp_path):
+    import matplotlib.pyplot as plt
+
+    shown = _captured(monkeypatch)
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 1])
+    book.show_figure(fig, tmp_path / "f.png", alt="A line\n rising.", caption="**Figure 5(a)** of the paper.")
+    (image, raw), (caption, _) = shown
+    # The description is the image's text form (the book makes it the alt text), one line.
+    assert raw and image["text/plain"] == "A line rising." and len(image["image/png"]) > 100
+    assert caption.data.startswith("**Figure 5(a)** of the paper. Download: {download}`f.png <")
+    assert not plt.fignum_exists(fig.number)
+    with pytest.raises(TypeError, match="caption"):
+        book.show_figure(plt.figure(), tmp_path / "f.png", caption=" ")
+
+
+def test_show_player_gives_the_players_image_its_alt_text(monkeypatch, tmp_path):
+    from tricept_nb.display import animation
+
+    shown = _captured(monkeypatch)
+    page = '<div class="animation"><img id="_anim_imgabc"></div><script></script>'
+    animation.show_player(page, tmp_path / "m.html", alt='Legs "moving"', caption="No counterpart.")
+    (player, raw), (caption, _) = shown
+    assert raw and player["text/plain"] == 'Legs "moving"'
+    assert '<img alt="Legs &quot;moving&quot;" id="_anim_imgabc">' in player["text/html"]
+    assert caption.data.startswith("No counterpart. Download: {download}`m.html <")
+    with pytest.raises(TypeError, match="player"):
+        animation.show_player("<p>no player</p>", tmp_path / "m.html", alt="a", caption="b")

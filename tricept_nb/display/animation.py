@@ -20,7 +20,7 @@ from ..validation import check_choice, check_count
 from .figures import COLUMN_WIDTH, mechanism_points
 
 __all__ = ["mechanism_animation", "animation_html", "motion_html", "save_animation", "save_html", "offline_player",
-           "MAX_FRAMES", "passive_leg_finding"]
+           "show_player", "MAX_FRAMES", "passive_leg_finding"]
 
 #: Frames at most: each is a PNG inside the page.
 MAX_FRAMES = 200
@@ -56,19 +56,21 @@ def mechanism_animation(poses, geometry: TriceptGeometry, *, n_frames: int = 40,
     interval_ms = check_count(interval_ms, "interval_ms", minimum=10, maximum=10_000)
     samples = np.unique(np.linspace(0, len(x) - 1, n_frames).round().astype(int))
     legs = {m: inverse_kinematics(x, geometry, passive_leg=m) for m in PASSIVE_LEG_MODELS}
-    fig = plt.figure(figsize=(COLUMN_WIDTH * 0.85, COLUMN_WIDTH * 0.62), dpi=80)
+    # The column's width at the resolution it is shown at, so that its labels read as the text.
+    fig = plt.figure(figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 0.72), dpi=100)
     grid = fig.add_gridspec(2, 2, height_ratios=(1.5, 1))
     axes3d = {m: fig.add_subplot(grid[0, k], projection="3d") for k, m in enumerate(PASSIVE_LEG_MODELS)}
     reach = float(np.max(np.abs(np.concatenate([geometry.base_points().ravel(), x[:, 2]])))) * 1.05
     artists = {}
     for model, ax in axes3d.items():
-        ax.set_title(f"passive leg: {model}", fontsize=9)
+        ax.set_title(f"passive leg: {model}", fontsize=11)
         ax.set_xlim(-reach / 2, reach / 2)
         ax.set_ylim(-reach / 2, reach / 2)
         ax.set_zlim(0, reach)
         ax.set_xticklabels([])
         ax.set_yticklabels([])
-        ax.tick_params(labelsize=6)
+        ax.tick_params(labelsize=9, pad=0)
+        ax.set_zlabel("z [mm]", fontsize=9, labelpad=2)
         styles = [("0.5", "-"), ("tab:blue", "-")] + [("tab:orange", "-")] * 3 + [("k", "--")]
         artists[model] = [ax.plot([], [], [], color=c, ls=ls, lw=1.5)[0] for c, ls in styles]
     ax_q = fig.add_subplot(grid[1, :])
@@ -77,10 +79,10 @@ def mechanism_animation(poses, geometry: TriceptGeometry, *, n_frames: int = 40,
         for i, color in enumerate(colors):
             ax_q.plot(legs[model][:, i], color=color, ls=ls, lw=1, label=f"q{i + 1}, {model}")
     marker = ax_q.axvline(0, color="k", lw=1)
-    ax_q.set_xlabel("sample")
-    ax_q.set_ylabel("leg length [mm]")
-    ax_q.legend(fontsize=6, ncol=3, loc="upper right")
-    ax_q.tick_params(labelsize=7)
+    ax_q.set_xlabel("sample", fontsize=10)
+    ax_q.set_ylabel("leg length [mm]", fontsize=10)
+    ax_q.legend(fontsize=9, ncol=3, loc="upper left", bbox_to_anchor=(0.0, -0.25), frameon=False)
+    ax_q.tick_params(labelsize=9)
     fig.tight_layout()
 
     def draw(k):
@@ -164,6 +166,29 @@ def save_animation(anim: FuncAnimation, name: str) -> tuple[Path, str]:
     if not isinstance(name, str) or not name or "/" in name or name.startswith("."):
         raise ValueError(f"name={name!r} must be a plain file stem such as 'mechanism_motion'")
     return save_html(html, name), html
+
+
+def show_player(html: str, path, *, alt: str, caption: str) -> None:
+    """Display an animation player in the notebook as :func:`~tricept_nb.display.tables.show_figure`
+    displays a figure: its frames described by ``alt``, below it ``caption`` and a link to
+    download the player's page at ``path`` (:func:`save_html`)."""
+    import html as markup
+
+    from IPython.display import Markdown, display
+
+    from .tables import download_links
+
+    if not isinstance(html, str) or '<img id="_anim_img' not in html:
+        raise TypeError("html must be the HTML of an animation player (animation_html)")
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"path={path!r} must be a str or Path")
+    for name, text in (("alt", alt), ("caption", caption)):
+        if not isinstance(text, str) or not text.strip():
+            raise TypeError(f"{name}={text!r:.60} must be a non-empty str")
+    alt = " ".join(alt.split())
+    player = html.replace('<img id="_anim_img', f'<img alt="{markup.escape(alt)}" id="_anim_img', 1)
+    display({"text/html": player, "text/plain": alt}, raw=True)
+    display(Markdown(" ".join(caption.split()) + " " + download_links([path])))
 
 
 def passive_leg_finding(gap: float, *, negligible: float = 0.01) -> str:

@@ -142,12 +142,27 @@ def download_links(paths, labels=None) -> str:
     return "Download: " + ", ".join(links) + "\n"
 
 
-def show_figure(fig, path) -> None:
-    """Display ``fig`` in the notebook and, below it, a link to download its PNG at ``path``.
+def show_figure(fig, path, *, alt: str | None = None, caption: str | None = None) -> None:
+    """Display ``fig`` in the notebook and, below it, its caption and a link to download its PNG.
+
+    Parameters
+    ----------
+    fig : matplotlib Figure
+    path : path-like
+        The PNG that :func:`~tricept_nb.display.figures.save_figure` wrote.
+    alt : str, optional
+        What the figure shows, for a reader who cannot see it. It is the figure's ``text/plain``
+        representation, which a notebook shows only where it cannot show the image, and the
+        book makes it the image's alt text (``book/_ext/figure_captions.py``).
+    caption : str, optional
+        One paragraph of MyST, naming the paper's figure this one redraws (or saying it has
+        none); the download link follows it. The book sets the figure and this paragraph as one
+        ``<figure>`` with its ``<figcaption>``.
 
     The figure is closed afterwards, so that the inline backend does not show it a second time.
     """
     import matplotlib.pyplot as plt
+    from IPython.core.pylabtools import print_figure
     from IPython.display import Markdown, display
     from matplotlib.figure import Figure
 
@@ -155,6 +170,15 @@ def show_figure(fig, path) -> None:
         raise ParameterTypeError(f"fig={fig!r:.60} must be a matplotlib Figure")
     if not isinstance(path, (str, Path)):
         raise ParameterTypeError(f"path={path!r} must be a str or Path")
-    display(fig)
+    for name, text in (("alt", alt), ("caption", caption)):
+        if text is not None and (not isinstance(text, str) or not text.strip()):
+            raise ParameterTypeError(f"{name}={text!r:.60} must be a non-empty str")
+    if alt is None:
+        display(fig)
+    else:
+        # The PNG the inline backend would show, with the description as its text form.
+        display({"image/png": print_figure(fig, "png", base64=True), "text/plain": " ".join(alt.split())},
+                raw=True)
     plt.close(fig)
-    display(Markdown(download_links([path])))
+    link = download_links([path])
+    display(Markdown(link if caption is None else " ".join(caption.split()) + " " + link))
