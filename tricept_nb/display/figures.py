@@ -166,11 +166,6 @@ def fig1_mechanism_panels(panels, *, title: str | None = None) -> Figure:
         raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, pose, geometry, passive_leg)")
     for _, pose, geometry, leg in panels:
         _one_pose(pose), check_geometry(geometry, "panels: geometry"), check_passive_leg(leg)
-    if not isinstance(panels, (list, tuple)) or not panels or not all(
-            isinstance(p, (list, tuple)) and len(p) == 4 for p in panels):
-        raise TypeError(f"panels={panels!r:.60} must be a non-empty list of (title, pose, geometry, passive_leg)")
-    for _, pose, geometry, leg in panels:
-        _one_pose(pose), check_geometry(geometry, "panels: geometry"), check_passive_leg(leg)
     n = len(panels)
     fig = plt.figure(figsize=(COLUMN_WIDTH, COLUMN_WIDTH / n + 1.0), dpi=DPI)
     axes = []
@@ -179,6 +174,9 @@ def fig1_mechanism_panels(panels, *, title: str | None = None) -> Figure:
     fig.subplots_adjust(left=0.02, right=0.96, bottom=0.16, top=0.86 if title else 0.92, wspace=0.15)
     for ax, (label, pose, geometry, leg) in zip(axes, panels, strict=True):
         fig1_mechanism(pose, geometry, passive_leg=leg, ax=ax, legend=False)
+        if n > 2:
+            # A narrow panel: the box drawn smaller, so that its z label stays inside the panel.
+            ax.set_box_aspect(None, zoom=0.82)
         if label:
             ax.set_title(label, fontsize="medium")
     handles, labels = axes[0].get_legend_handles_labels()
@@ -393,7 +391,9 @@ def fig7_error_histograms(panels) -> Figure:
         ax.set_ylabel("instances")
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 2))
         if rest:
-            ax.legend(fontsize="small")
+            # Headroom above the tallest bar, where the legend goes: it never covers the data.
+            ax.set_ylim(0, ax.get_ylim()[1] * (1.25 + 0.15 * len(rest[0])))
+            ax.legend(fontsize="x-small", loc="upper left", frameon=False)
     fig.tight_layout()
     return fig
 
@@ -461,7 +461,10 @@ def fig_baselines(tables: dict, column: str = "max |error| box [mm]") -> Figure:
         ax.grid(True, axis="x", which="both", alpha=0.3)
     axes[0, 0].set_yticks(y, models, fontsize="small")
     axes[0, 0].invert_yaxis()
-    axes[0, -1].legend(fontsize="small", title="geometry", title_fontsize="small")
+    # Below the panels, not over the bars.
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=len(geometries), fontsize="small",
+               title="geometry", title_fontsize="small", frameon=False)
     return fig
 
 

@@ -45,8 +45,10 @@ def fig_condition_slices(slices: dict) -> Figure:
     """
     slices = _check_named(slices, "slices", _check_slices)
     n_rows, n_cols = len(slices), max(len(s["c"]) for s in slices.values())
+    # The column's width, so that its text reads at the size of the text around it.
     fig, axes = plt.subplots(n_rows, n_cols, squeeze=False, sharex=True, sharey=True,
-                             figsize=(COLUMN_WIDTH * 1.5, 2.1 * n_rows + 0.5), dpi=DPI, layout="constrained")
+                             figsize=(COLUMN_WIDTH, (COLUMN_WIDTH / (n_cols + 0.6)) * n_rows + 0.6), dpi=DPI,
+                             layout="constrained")
     for row, (name, s) in zip(axes, slices.items(), strict=True):
         kappa = np.asarray(s["kappa"], dtype=float)
         finite = kappa[np.isfinite(kappa)]
@@ -62,11 +64,14 @@ def fig_condition_slices(slices: dict) -> Figure:
                 ax.contour(ps, th, det, levels=[0.0], colors="black", linewidths=1.5)
             ax.set_title(f"c = {s['c'][k]:.0f} mm", fontsize="small")
             if k == 0:
-                ax.set_ylabel(f"{name}\nθ [°]")
+                ax.set_ylabel(f"{name}\nθ [°]", fontsize="small")
             ax.set_aspect("equal")
+            ax.tick_params(labelsize="x-small")
         for ax in axes[-1]:
-            ax.set_xlabel("ψ [°]")
-        fig.colorbar(mesh, ax=list(row), label="κ", shrink=0.9)
+            ax.set_xlabel("ψ [°]", fontsize="small")
+        bar = fig.colorbar(mesh, ax=list(row), shrink=0.9, aspect=12, pad=0.02)
+        bar.set_label("κ", fontsize="small")
+        bar.ax.tick_params(labelsize="x-small")
     return fig
 
 
@@ -97,7 +102,7 @@ def fig_error_vs_condition(per_pose: dict, *, max_points: int = 4000) -> Figure:
         Geometry name → :func:`tricept_nb.studies.conditioning.surrogate_pose_errors`.
     """
     per_pose = _check_named(per_pose, "per_pose", _check_per_pose)
-    fig, axes = plt.subplots(2, len(per_pose), squeeze=False, figsize=(COLUMN_WIDTH * 1.5, 6.0), dpi=DPI)
+    fig, axes = plt.subplots(2, len(per_pose), squeeze=False, figsize=(COLUMN_WIDTH, 5.6), dpi=DPI)
     for k, (name, df) in enumerate(per_pose.items()):
         df = df.iloc[:max_points]
         models = [c.removesuffix(" pose error [mm]") for c in df.columns if c.endswith(" pose error [mm]")]
@@ -112,12 +117,14 @@ def fig_error_vs_condition(per_pose: dict, *, max_points: int = 4000) -> Figure:
             ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
             ax.xaxis.set_minor_formatter(NullFormatter())
             ax.grid(True, which="both", alpha=0.3)
-            ax.set_ylabel(label)
+            ax.tick_params(labelsize="x-small")
+            if k == 0:
+                ax.set_ylabel(label, fontsize="small")
             if row == 0:
-                ax.set_title(name)
+                ax.set_title(name, fontsize="medium")
             else:
-                ax.set_xlabel("condition number κ")
-        axes[0, k].legend(markerscale=5, fontsize="small")
+                ax.set_xlabel("condition number κ", fontsize="small")
+        axes[0, k].legend(markerscale=5, fontsize="x-small")
     fig.tight_layout()
     return fig
 
@@ -138,7 +145,7 @@ def fig_learning_curves(tables: dict, thresholds=(0.01, 0.001)) -> Figure:
     """
     tables = _check_named(tables, "tables", lambda v, n: check_dataframe(v, n, _CURVE_COLUMNS))
     fig, axes = plt.subplots(1, len(tables), squeeze=False, sharey=True,
-                             figsize=(COLUMN_WIDTH * 0.75 * len(tables), COLUMN_WIDTH * 0.6), dpi=DPI)
+                             figsize=(COLUMN_WIDTH, COLUMN_WIDTH * (0.6 if len(tables) > 1 else 0.55)), dpi=DPI)
     for ax, (name, table) in zip(axes[0], tables.items(), strict=True):
         for (net, n), grp in table.groupby(["network", "samples"], sort=True):
             grp = grp.sort_values("size")
@@ -150,10 +157,11 @@ def fig_learning_curves(tables: dict, thresholds=(0.01, 0.001)) -> Figure:
                         va="bottom", fontsize="small", color="grey")
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("neurons (hidden for the MLP)")
-        ax.set_title(name)
+        ax.set_xlabel("neurons (hidden for the MLP)", fontsize="small")
+        ax.set_title(name, fontsize="medium")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize="small")
-    axes[0, 0].set_ylabel("largest |error| over the box [mm]")
+        ax.tick_params(labelsize="x-small")
+        ax.legend(fontsize="x-small")
+    axes[0, 0].set_ylabel("largest |error| over the box [mm]", fontsize="small")
     fig.tight_layout()
     return fig
