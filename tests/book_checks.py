@@ -43,6 +43,19 @@ def test_figures_are_embedded():
         assert (HTML / "chapters" / src).resolve().exists()
 
 
+@pytest.mark.parametrize("page", sorted((HTML / "chapters").glob("*.html")), ids=lambda p: p.name)
+def test_every_figure_is_described_and_captioned_with_its_download_link(page):
+    # Without a browser too: each image of a chapter says what it shows (not its file name) and
+    # sits in a figure whose caption links its file (tests/browser_check.py checks it rendered).
+    html = page.read_text(encoding="utf-8")
+    for figure in re.findall(r"<img\b[^>]*>(?:(?!<img\b).)*", html, flags=re.S):
+        tag = figure[:figure.index(">") + 1]
+        alt = re.search(r'\balt="([^"]*)"', tag)
+        assert alt and alt[1].strip() and not re.search(r"\.(png|jpe?g|svg)$|_images/", alt[1]), tag[:200]
+        caption = re.search(r"<figcaption>(?:(?!</figcaption>).)*</figcaption>", figure[:4000], flags=re.S)
+        assert caption and "_downloads/" in caption[0], f"{tag[:120]}: no caption with a download link"
+
+
 def test_intro_opens_with_the_verdicts():
     html = (HTML / "intro.html").read_text(encoding="utf-8")
     glance = html.index("The verdict at a glance")

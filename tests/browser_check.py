@@ -1,13 +1,17 @@
 """The built book as a reader sees it: every page loaded in headless Chromium, offline.
 
 Run by `make test` after the book is built (``pytest tests/browser_check.py``). Each page of
-``book/_build/html`` is opened from disk at 1280 px and fails on a MathJax error, a JavaScript
-exception or console error, a request that leaves the machine, an image that does not load, a
-display equation or table cut off without a way to scroll to it, and, on the reproduction
-report, a verdict cell that is not on screen. A full-page screenshot of every page goes to
-``build/screenshots/``. Chromium is driven over the DevTools protocol on a pipe, so nothing but
-the browser itself is needed; without one, the checks are skipped with a message saying how to
-get them.
+``book/_build/html`` is opened from disk at 1280 px (a desktop) and at 390 px (a phone) and
+fails on a MathJax error, a JavaScript exception or console error, a request that leaves the
+machine, an image that does not load, an element wider than its column (a display equation, a
+table, an image, a code block or anything else) without a way to scroll to it, an image
+without a description (its alt text, not its file name) or a caption with its download link
+below it, and, on the reproduction report, a verdict cell that is not on screen or, on a
+phone, not on the line of its item. The landing page's count of each verdict must be the
+number of report rows that carry it. A full-page screenshot of every page at each width goes
+to ``build/screenshots/`` (``NAME.png`` at 1280 px, ``NAME-390px.png`` at 390 px). Chromium is
+driven over the DevTools protocol on a pipe, so nothing but the browser itself is needed;
+without one, the checks are skipped with a message saying how to get them.
 """
 
 from __future__ import annotations
@@ -27,6 +31,8 @@ ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "book" / "_build" / "html"
 SHOTS = ROOT / "build" / "screenshots"
 WIDTH, HEIGHT = 1280, 900
+# A desktop, and a phone (an iPhone 12 to 15's CSS width) with its taller screen.
+SCREENS = {1280: 900, 390: 844}
 INSTALL_HINT = "install Chromium (Debian: apt-get install chromium) or set CHROMIUM=/path/to/chromium"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -167,25 +173,64 @@ INSPECT = r"""(() => {
     else if (scrolls && r.right > right + 1)
       out.wide.push({what, text: describe(el), width: Math.round(r.width)});
   }
+  const reported = [];
+  function checkOnce(el, what) {
+    if (reported.some(r => r.contains(el))) return;
+    const before = out.clipped.length;
+    check(el, what);
+    if (out.clipped.length > before) reported.push(el);
+  }
   document.querySelectorAll('mjx-container[display="true"]').forEach(c => {
     const m = c.querySelector('mjx-math') || c;
-    check(m, 'display equation');
-    c.querySelectorAll('mjx-mlabeledtr mjx-mtd:first-child, mjx-labels').forEach(l => check(l, 'equation number'));
+    checkOnce(m, 'display equation');
+    c.querySelectorAll('mjx-mlabeledtr mjx-mtd:first-child, mjx-labels').forEach(l => checkOnce(l, 'equation number'));
   });
-  document.querySelectorAll('article table').forEach(t => check(t, 'table'));
-  document.querySelectorAll('article img').forEach(i => check(i, 'image'));
+  document.querySelectorAll('article table').forEach(t => checkOnce(t, 'table'));
+  document.querySelectorAll('article img').forEach(i => checkOnce(i, 'image'));
   document.querySelectorAll('article pre').forEach(p => {
     if (p.scrollWidth > p.clientWidth + 1) out.wide.push({what: 'code block', text: describe(p), width: p.scrollWidth});
-    check(p, 'code block');
+    checkOnce(p, 'code block');
   });
-  // The reproduction report: every verdict cell on screen at this width, without scrolling.
+  // Anything else that sticks out of the column (or of the box it scrolls in) on the left, or
+  // on the right where nothing scrolls to it. What only assistive technology reads is skipped.
+  article.querySelectorAll('*').forEach(el => {
+    if (el.closest('mjx-assistive-mml')) return;
+    const st = getComputedStyle(el);
+    if (st.visibility === 'hidden' || st.position === 'fixed') return;
+    checkOnce(el, el.tagName.toLowerCase() + (typeof el.className === 'string' && el.className.trim()
+      ? '.' + el.className.trim().split(/\s+/)[0] : ''));
+  });
+  if (document.documentElement.scrollWidth > window.innerWidth + 1)
+    out.clipped.push({what: 'the page (it scrolls sideways)', text: '', left: 0, right: document.documentElement.scrollWidth});
+  // Every image says what it shows (not its file name) and has a caption with its download link.
+  out.unlabelled = [];
+  article.querySelectorAll('img').forEach(i => {
+    const src = (i.getAttribute('src') || '');
+    const file = src.startsWith('data:') ? src.slice(0, 30) : src.split('/').pop();
+    const alt = (i.getAttribute('alt') || '').trim();
+    const problems = [];
+    if (!alt || /\.(png|jpe?g|gif|svg|webp)$/i.test(alt) || alt.includes('/_images/') || alt.includes('build/'))
+      problems.push('no alt text');
+    const figure = i.closest('figure');
+    const caption = figure && figure.querySelector('figcaption');
+    if (!caption || !caption.textContent.trim()) problems.push('no caption');
+    else if (!caption.querySelector('a[href*="_downloads/"]')) problems.push('no download link in its caption');
+    if (problems.length) out.unlabelled.push({image: file, alt: alt.slice(0, 60), problems});
+  });
+  // The reproduction report: every verdict cell on screen at this width, without scrolling,
+  // and on the line of its item (a phone cannot hold the table's columns side by side).
   const verdicts = [];
+  const besides = [];
   document.querySelectorAll('article table').forEach(t => {
     const head = [...t.querySelectorAll('thead th')].map(th => th.textContent.trim().toLowerCase());
     const k = head.indexOf('verdict');
     if (k < 0) return;
     verdicts.push(t.querySelector('thead tr').children[k]);
-    t.querySelectorAll('tbody tr').forEach(tr => { if (tr.children[k]) verdicts.push(tr.children[k]); });
+    t.querySelectorAll('tbody tr').forEach(tr => {
+      if (!tr.children[k]) return;
+      verdicts.push(tr.children[k]);
+      besides.push([tr.children[0], tr.children[k]]);
+    });
   });
   if (verdicts.length) {
     const hidden = verdicts.filter(v => {
@@ -195,9 +240,34 @@ INSPECT = r"""(() => {
       if (b) right = Math.min(right, b.el.getBoundingClientRect().right);
       return r.width === 0 || r.left < col.left - 1 || r.right > right + 1;
     });
+    const apart = besides.filter(([item, v]) => {
+      const a = item.getBoundingClientRect(), r = v.getBoundingClientRect();
+      return !(r.top < a.bottom && r.bottom > a.top);
+    });
     out.verdict = {cells: verdicts.length, hidden: hidden.length,
-                   first_hidden: hidden.slice(0, 3).map(v => v.textContent.trim().slice(0, 40))};
+                   first_hidden: hidden.slice(0, 3).map(v => v.textContent.trim().slice(0, 40)),
+                   apart: apart.length, first_apart: apart.slice(0, 3).map(([i]) => i.textContent.trim().slice(0, 40))};
   }
+  // Counts of verdicts: the badges of the report's rows, the summary's "(N)" after each badge,
+  // and a line "N rows: n1 verdict1, n2 verdict2, ...".
+  const counts = {badges: {}, summary: {}, line: null};
+  document.querySelectorAll('article table tbody .sd-badge').forEach(b => {
+    const v = b.textContent.trim();
+    counts.badges[v] = (counts.badges[v] || 0) + 1;
+  });
+  article.querySelectorAll('li').forEach(li => {
+    const b = li.querySelector('.sd-badge');
+    if (!b || li.querySelector('table')) return;
+    const rest = li.textContent.slice(li.textContent.indexOf(b.textContent) + b.textContent.length);
+    const m = rest.match(/^[^(]{0,80}\((\d+)\)/);
+    if (m) counts.summary[b.textContent.trim()] = parseInt(m[1]);
+  });
+  const line = article.textContent.match(/(\d+) rows: ([^\n.]*)/);
+  if (line) {
+    counts.line = {rows: parseInt(line[1])};
+    for (const m of line[2].matchAll(/(\d+) ([a-z][a-z ]*[a-z])/g)) counts.line[m[2]] = parseInt(m[1]);
+  }
+  out.counts = counts;
   out.height = Math.ceil(document.documentElement.scrollHeight);
   return JSON.stringify(out);
 })()"""
@@ -222,8 +292,13 @@ def _problems(events: list[dict]) -> dict:
     return found
 
 
-def inspect_book(binary: str, pages: list[Path], shots: Path = SHOTS) -> dict[str, dict]:
-    """Load each page, wait for MathJax, and return what was found on it, by page."""
+def _shot_name(name: str, width: int) -> str:
+    return name.replace("/", "__").removesuffix(".html") + ("" if width == WIDTH else f"-{width}px") + ".png"
+
+
+def inspect_book(binary: str, pages: list[Path], shots: Path = SHOTS, screens: dict = SCREENS) -> dict:
+    """Load each page at each screen width, wait for MathJax, and return what was found on it:
+    ``{width: {page: findings}}``."""
     shots.mkdir(parents=True, exist_ok=True)
     results = {}
     with tempfile.TemporaryDirectory(prefix="tricept-chromium-") as profile:
@@ -233,28 +308,30 @@ def inspect_book(binary: str, pages: list[Path], shots: Path = SHOTS) -> dict[st
             session = browser.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
             for domain in ("Page", "Runtime", "Log", "Network"):
                 browser.send(f"{domain}.enable", session=session)
-            browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": HEIGHT,
-                         "deviceScaleFactor": 1, "mobile": False}, session=session)
-            for page in pages:
-                name = str(page.relative_to(HTML))
-                browser.events.clear()
-                browser.send("Page.navigate", {"url": page.as_uri()}, session=session)
-                browser.wait_for("Page.loadEventFired")
-                browser.send("Runtime.evaluate", {"expression": SETTLE, "awaitPromise": True}, session=session)
-                seen = json.loads(browser.send("Runtime.evaluate", {"expression": INSPECT, "returnByValue": True},
-                                               session=session)["result"]["value"])
-                # A viewport as tall as the page: captureBeyondViewport shifts this theme's layout.
-                browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": min(seen["height"], 16000),
-                             "deviceScaleFactor": 1, "mobile": False}, session=session)
-                shot = browser.send("Page.captureScreenshot", {"format": "png", "optimizeForSpeed": True}, session=session)
-                browser.send("Emulation.setDeviceMetricsOverride", {"width": WIDTH, "height": HEIGHT,
-                             "deviceScaleFactor": 1, "mobile": False}, session=session)
-                (shots / (name.replace("/", "__").removesuffix(".html") + ".png")).write_bytes(
-                    base64.b64decode(shot["data"]))
-                # Events that arrived after the page settled belong to it too.
-                browser.send("Runtime.evaluate", {"expression": "1"}, session=session)
-                seen.update(_problems(browser.events))
-                results[name] = seen
+            for width, height in screens.items():
+                # A phone lays the page out for its own width (the theme's viewport meta tag).
+                screen = {"width": width, "height": height, "deviceScaleFactor": 1, "mobile": width < 800}
+                browser.send("Emulation.setDeviceMetricsOverride", screen, session=session)
+                found = results.setdefault(width, {})
+                for page in pages:
+                    name = str(page.relative_to(HTML))
+                    browser.events.clear()
+                    browser.send("Page.navigate", {"url": page.as_uri()}, session=session)
+                    browser.wait_for("Page.loadEventFired")
+                    browser.send("Runtime.evaluate", {"expression": SETTLE, "awaitPromise": True}, session=session)
+                    seen = json.loads(browser.send("Runtime.evaluate", {"expression": INSPECT, "returnByValue": True},
+                                                   session=session)["result"]["value"])
+                    # A viewport as tall as the page: captureBeyondViewport shifts this theme's layout.
+                    browser.send("Emulation.setDeviceMetricsOverride",
+                                 screen | {"height": min(seen["height"], 16000)}, session=session)
+                    shot = browser.send("Page.captureScreenshot", {"format": "png", "optimizeForSpeed": True},
+                                        session=session)
+                    browser.send("Emulation.setDeviceMetricsOverride", screen, session=session)
+                    (shots / _shot_name(name, width)).write_bytes(base64.b64decode(shot["data"]))
+                    # Events that arrived after the page settled belong to it too.
+                    browser.send("Runtime.evaluate", {"expression": "1"}, session=session)
+                    seen.update(_problems(browser.events))
+                    found[name] = seen
         finally:
             browser.close()
     return results
@@ -285,42 +362,68 @@ def _ids(page: Path) -> str:
     return str(page.relative_to(HTML))
 
 
-@pytest.mark.parametrize("page", PAGES, ids=_ids)
-def test_every_equation_is_typeset(seen, page):
-    assert seen[_ids(page)]["merror"] == []
+ON_SCREENS = [pytest.param(page, width, id=f"{_ids(page)}@{width}px") for width in SCREENS for page in PAGES]
+REPORT = "chapters/15_report.html"
 
 
-@pytest.mark.parametrize("page", PAGES, ids=_ids)
-def test_no_javascript_errors(seen, page):
-    found = seen[_ids(page)]
+@pytest.mark.parametrize(("page", "width"), ON_SCREENS)
+def test_every_equation_is_typeset(seen, page, width):
+    assert seen[width][_ids(page)]["merror"] == []
+
+
+@pytest.mark.parametrize(("page", "width"), ON_SCREENS)
+def test_no_javascript_errors(seen, page, width):
+    found = seen[width][_ids(page)]
     assert found["js"] == [] and found["console"] == [], found["js"] + found["console"]
 
 
-@pytest.mark.parametrize("page", PAGES, ids=_ids)
-def test_nothing_leaves_the_machine(seen, page):
-    found = seen[_ids(page)]
+@pytest.mark.parametrize(("page", "width"), ON_SCREENS)
+def test_nothing_leaves_the_machine(seen, page, width):
+    found = seen[width][_ids(page)]
     assert found["remote"] == [] and found["failed"] == [], found["remote"] + found["failed"]
 
 
-@pytest.mark.parametrize("page", PAGES, ids=_ids)
-def test_every_image_loads(seen, page):
-    assert seen[_ids(page)]["images"] == []
+@pytest.mark.parametrize(("page", "width"), ON_SCREENS)
+def test_every_image_loads(seen, page, width):
+    assert seen[width][_ids(page)]["images"] == []
+
+
+@pytest.mark.parametrize(("page", "width"), ON_SCREENS)
+def test_nothing_is_wider_than_its_column(seen, page, width):
+    assert seen[width][_ids(page)]["clipped"] == []
 
 
 @pytest.mark.parametrize("page", PAGES, ids=_ids)
-def test_nothing_is_cut_off(seen, page):
-    assert seen[_ids(page)]["clipped"] == []
+def test_every_image_has_alt_text_and_a_caption(seen, page):
+    assert seen[WIDTH][_ids(page)]["unlabelled"] == []
 
 
-def test_the_verdicts_are_on_screen(seen):
-    report = seen["chapters/15_report.html"]["verdict"]
+@pytest.mark.parametrize("width", SCREENS, ids=lambda w: f"{w}px")
+def test_the_verdicts_are_on_screen(seen, width):
+    report = seen[width][REPORT]["verdict"]
     assert report is not None and report["cells"] > 50, report
     assert report["hidden"] == 0, report
+    assert report["apart"] == 0, report
+
+
+def test_the_landing_page_counts_what_the_report_shows(seen):
+    # What a reader counts on the report (its rows' badges) is what the landing page and the
+    # report's own count line say.
+    rows = seen[WIDTH][REPORT]["counts"]
+    summary = seen[WIDTH]["intro.html"]["counts"]["summary"]
+    assert rows["badges"], "the report shows no verdict badges"
+    assert summary == rows["badges"], f"landing page {summary}, report rows {rows['badges']}"
+    line = rows["line"]
+    assert line is not None, "the report has no count line ('N rows: ...')"
+    stated = {verdict: n for verdict, n in line.items() if verdict != "rows" and n}
+    assert stated == rows["badges"] and line["rows"] == sum(rows["badges"].values()), \
+        f"the report's count line {line}, its rows {rows['badges']}"
 
 
 def test_a_screenshot_of_every_page(seen):
-    for page in PAGES:
-        assert (SHOTS / (_ids(page).replace("/", "__").removesuffix(".html") + ".png")).stat().st_size > 10_000
+    for width in SCREENS:
+        for page in PAGES:
+            assert (SHOTS / _shot_name(_ids(page), width)).stat().st_size > 10_000
 
 
 SELFTEST = r"""<!DOCTYPE html><html><head><meta charset="utf-8">
@@ -330,8 +433,11 @@ SELFTEST = r"""<!DOCTYPE html><html><head><meta charset="utf-8">
 <div class="math">\[\begin{split}a = b \tag{8}\end{split}\]</div>
 <table><tr><td style="white-space: nowrap">%s</td></tr></table>
 <img src="missing.png">
+<figure><img src="../_images/a.png" alt="../_images/a.png"><figcaption>A caption, no link</figcaption></figure>
+<div style="margin-left: -40px">a paragraph pushed off the column</div>
+<div style="display: flex; flex-direction: row-reverse; overflow: hidden">\[x = %s \tag{3}\]</div>
 <script>fetch("http://example.invalid/x").catch(() => {}); console.error("broken"); undefinedFunction();</script>
-</article></body></html>""" % ("wide " * 300)
+</article></body></html>""" % ("wide " * 300, " + ".join("x_{%d}" % k for k in range(80)))
 
 
 def test_the_check_sees_each_defect(tmp_path):
@@ -342,15 +448,22 @@ def test_the_check_sees_each_defect(tmp_path):
     page.parent.mkdir(exist_ok=True)
     try:
         page.write_text(SELFTEST, encoding="utf-8")
-        found = inspect_book(BINARY, [page], shots=tmp_path)["_selftest/defects.html"]
+        found = inspect_book(BINARY, [page], shots=tmp_path, screens={WIDTH: HEIGHT})[WIDTH]["_selftest/defects.html"]
     finally:
         page.unlink(missing_ok=True)
         page.parent.rmdir()
     assert found["merror"] and "split" in found["merror"][0]
     assert any("undefinedFunction" in e for e in found["js"]) and any("broken" in e for e in found["console"])
     assert found["remote"] == ["http://example.invalid/x"]
-    assert found["images"] == ["missing.png"]
+    assert found["images"] == ["missing.png", "../_images/a.png"]
     assert any(c["what"] == "table" for c in found["clipped"])
+    assert any(c["what"] == "div" and "pushed off" in c["text"] for c in found["clipped"])
+    # A numbered equation wider than the column, in a reversed flex row as the theme's div.math:
+    # MathJax's min-width pushes it out on the left.
+    assert any(c["what"] == "display equation" for c in found["clipped"])
+    assert found["unlabelled"] == [{"image": "missing.png", "alt": "", "problems": ["no alt text", "no caption"]},
+                                   {"image": "a.png", "alt": "../_images/a.png",
+                                    "problems": ["no alt text", "no download link in its caption"]}]
 
 
 if __name__ == "__main__":
