@@ -162,8 +162,9 @@ INSPECT = r"""(() => {
     let left = col.left, right = colRight, scrolls = false;
     if (b) {
       const br = b.el.getBoundingClientRect();
-      // A scroll box must itself fit the column; inside it, only what lies left of it is unreachable.
-      if (br.left < col.left - 1 || br.right > colRight + 1)
+      // A scroll box must itself fit the column (or the box it scrolls in, which measures it as
+      // one of its own elements); inside it, only what lies left of it is unreachable.
+      if (!box(b.el) && (br.left < col.left - 1 || br.right > colRight + 1))
         out.clipped.push({what: what + ' (its scroll box)', text: describe(el), left: br.left, right: br.right});
       left = br.left; right = br.right; scrolls = b.scrolls;
     }
@@ -206,6 +207,7 @@ INSPECT = r"""(() => {
   out.unlabelled = [];
   article.querySelectorAll('img').forEach(i => {
     const src = (i.getAttribute('src') || '');
+    if (/(^|\/)_static\//.test(src)) return;  // the theme's own icons (the module index's toggles)
     const file = src.startsWith('data:') ? src.slice(0, 30) : src.split('/').pop();
     const alt = (i.getAttribute('alt') || '').trim();
     const problems = [];
@@ -346,7 +348,8 @@ def _is_redirect(page: Path) -> bool:
 
 # index.html only redirects to the intro.
 PAGES = sorted(p for p in HTML.rglob("*.html")
-               if not {"_static", "_sources", "_selftest"} & set(p.parts) and not _is_redirect(p))
+               if not {"_static", "_sources", "_selftest", "_downloads", "_images"} & set(p.parts)
+               and not _is_redirect(p))
 
 
 @pytest.fixture(scope="module")
@@ -390,12 +393,14 @@ def test_every_image_loads(seen, page, width):
 
 @pytest.mark.parametrize(("page", "width"), ON_SCREENS)
 def test_nothing_is_wider_than_its_column(seen, page, width):
-    assert seen[width][_ids(page)]["clipped"] == []
+    clipped = seen[width][_ids(page)]["clipped"]
+    assert clipped == [], clipped
 
 
 @pytest.mark.parametrize("page", PAGES, ids=_ids)
 def test_every_image_has_alt_text_and_a_caption(seen, page):
-    assert seen[WIDTH][_ids(page)]["unlabelled"] == []
+    unlabelled = seen[WIDTH][_ids(page)]["unlabelled"]
+    assert unlabelled == [], unlabelled
 
 
 @pytest.mark.parametrize("width", SCREENS, ids=lambda w: f"{w}px")

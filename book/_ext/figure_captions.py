@@ -54,6 +54,7 @@ class FigureCaptions(SphinxPostTransform):
             if len(paragraphs) != 1 or len(markdown.children) != 1:
                 continue
             figure = nodes.figure(classes=["chapter-figure"])
+            self.document.set_id(figure)  # Sphinx numbers and indexes figures by their id
             image.replace_self(figure)
             figure += image
             figure += nodes.caption(paragraphs[0].rawsource, "", *paragraphs[0].children)

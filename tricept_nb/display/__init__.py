@@ -8,7 +8,7 @@ from .._lazy import attach
 __all__, __getattr__, __dir__ = attach(__name__, {
     "animation": [
         "MAX_FRAMES", "animation_html", "mechanism_animation", "motion_html", "offline_player", "passive_leg_finding",
-        "save_animation", "save_html"
+        "save_animation", "save_html", "show_player"
     ],
     "figures": [
         "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels", "fig2_mlp_diagram", "fig3_rbf_diagram",

@@ -149,7 +149,7 @@ def _platform_inset(ax, pts: dict) -> None:
     inset.set_xticks([])
     inset.set_yticks([])
     side = np.linalg.norm(xy[0] - xy[1])
-    inset.set_title(f"platform, side {side:.2g} mm", fontsize="x-small", pad=2)
+    inset.set_title(f"side {side:.2g} mm", fontsize="x-small", pad=2)  # no wider than the inset
 
 
 def fig1_mechanism_panels(panels, *, title: str | None = None) -> Figure:
