@@ -632,6 +632,11 @@ def build_cases() -> list[Case]:
         _case("animation.save_html", lambda html, name: _m("animation").save_html(html, name),
               {"html": "<script></script>", "name": "motion"}, {}, exact={"html": [None, 3, "no player"],
                                                                           "name": [None, "", "a/b", ".x", 3]}),
+        _case("animation.show_player", lambda html, path, alt, caption: _m("animation").show_player(
+                  html, path, alt=alt, caption=caption),
+              {"html": '<img id="_anim_img0">', "path": Path("/tmp/tricept_fuzz/x.html"), "alt": "a", "caption": "c"},
+              {}, exact={"html": [None, 3, "no player"], "path": [None, 3], "alt": [None, "", 3],
+                         "caption": [None, " ", 3]}),
         _case("animation.offline_player", lambda html: _m("animation").offline_player(html),
               {"html": "<p></p>"}, {}, exact={"html": [None, 3, b"bytes"]}),
         _case("animation.motion_html", lambda geometry_preset, n_frames: _m("animation").motion_html(
