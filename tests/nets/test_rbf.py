@@ -253,3 +253,38 @@ def test_distinct_candidates_are_what_exact_arithmetic_picks():
     distinct = NewRBRegressor(spread=1.0, max_neurons=5, candidates="distinct").fit(x, y)
     first = {tuple(r): i for i, r in reversed(list(enumerate(x)))}
     assert distinct.center_indices_.tolist() == [first[tuple(x[i])] for i in exact]
+
+
+def _fitted_bits(m) -> tuple:
+    return (m.center_indices_.tobytes(), m.loss_curve_.tobytes(), m.score_curve_.tobytes(),
+            m.rank_curve_.tobytes(), m.coef_.tobytes(), m.intercept_.tobytes(),
+            b"".join(c.tobytes() + i.tobytes() for c, i in m._path))
+
+
+@pytest.mark.parametrize("selection", ["toolbox", "stable"])
+def test_the_deflations_block_width_changes_no_bit(selection, monkeypatch):
+    # Dwelling data, where rounding decides the picks: 150 distinct candidates, so the last
+    # block of every width is a partial one. Every width the deflation may take gives the same
+    # picks, scores, MSEs and output layers, to the bit.
+    from tricept_nb.nets import rbf
+
+    x, y = _well_conditioned(5, 150)
+    reps = np.random.default_rng(5).integers(1, 4, len(x))
+    x, y = np.repeat(x, reps, axis=0), np.repeat(y, reps, axis=0)
+    bits = {}
+    for width in rbf._BLOCK_WIDTHS:
+        monkeypatch.setattr(rbf, "_BLOCK_WIDTHS", (width,))
+        bits[width] = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=40, selection=selection).fit(x, y))
+    assert len(set(bits.values())) == 1
+
+
+def test_the_output_layer_is_solved_on_the_whole_design():
+    # The design grows by one column per neuron: after k neurons it is radbas_design of the k
+    # centres, to the bit, and so are the output layer and the MSE solved on it.
+    x, y, _ = _dwelling(4)
+    m = NewRBRegressor(spread=1.0, max_neurons=12).fit(x, y)
+    for k, (coef, intercept) in enumerate(m._path, start=1):
+        design = radbas_design(x, m.centres_[:k], 1.0)
+        c, b, _ = solve_output_layer(design, y)
+        assert c.tobytes() == coef.tobytes() and b.tobytes() == intercept.tobytes()
+        assert np.mean((y - (design @ c + b)) ** 2) == m.loss_curve_[k - 1]

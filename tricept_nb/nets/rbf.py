@@ -232,6 +232,7 @@ class NewRBRegressor(MultiOutputRegressor):
         dd = np.sum(t * t, axis=0)
         stable = self.selection == "stable"
         basis = np.empty((len(rows), 0))
+        design = np.empty((len(X), 0))
         used: list[int] = []
         losses, scores, ranks, path = [], [], [], []
         stop = "max_neurons"
@@ -258,7 +259,9 @@ class NewRBRegressor(MultiOutputRegressor):
             used.append(int(np.flatnonzero(members == pick)[taken[pick] - 1]))
             scores.append(float(score[pick]))
             pp, pd_ = _deflate(p, w, weight, t_sum)
-            design = radbas_design(X, X[used], self.spread)
+            # The new neuron's column only: each entry of the design is computed on its own, so
+            # appending it gives the matrix radbas_design(X, X[used]) gives, bit for bit.
+            design = np.hstack([design, radbas_design(X, X[used[-1:]], self.spread)])
             coef, intercept, rank = solve_output_layer(design, t, self.solver)
             path.append((coef, intercept))
             losses.append(float(np.mean((t - (design @ coef + intercept)) ** 2)))
@@ -300,7 +303,13 @@ class NewRBRegressor(MultiOutputRegressor):
             yield self._output(a[:, :k] @ coef + intercept)
 
 
-_BLOCK = 32  # candidate columns per pass: a block of P stays in cache between the steps
+#: Candidate columns per pass of the deflation: a block of P and its buffer stay in a core's L2
+#: cache between the steps of the pass. On 4818 rows 8 columns take a quarter less time than 32.
+#: The BLAS sums each column on its own but handles a few trailing columns of a call apart, so
+#: the widths are multiples of 8 that divide 32: the columns fall into the same groups whatever
+#: the width, and the result is the same to the bit (tests/nets/test_rbf.py checks it).
+_BLOCK_WIDTHS = (32, 16, 8)
+_BLOCK_ELEMENTS = 40_000
 
 
 def _column_stats(p: np.ndarray, weight: np.ndarray, t_sum: np.ndarray, squares: np.ndarray | None = None
@@ -317,11 +326,12 @@ def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
     ww = w @ (weight * w)
     wm = weight * w
     n = p.shape[1]
+    width = _block_width(p.shape[0])
     pp = np.empty(n)
     pd_ = np.empty((n, t_sum.shape[1]))
-    product = np.empty((p.shape[0], min(_BLOCK, n)), order="F")
-    for lo in range(0, n, _BLOCK):
-        block = p[:, lo:lo + _BLOCK]
+    product = np.empty((p.shape[0], min(width, n)), order="F")
+    for lo in range(0, n, width):
+        block = p[:, lo:lo + width]
         a = (wm @ block) / ww
         # MATLAB's ``P - wj * a`` forms the product, rounded, then subtracts. A fused
         # multiply-add (BLAS dger) rounds once instead: a copy of the picked column then
@@ -329,6 +339,10 @@ def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
         wa = product[:, :block.shape[1]]
         np.multiply(w[:, np.newaxis], a[np.newaxis, :], out=wa)
         np.subtract(block, wa, out=block)
-        pp[lo:lo + _BLOCK], pd_[lo:lo + _BLOCK] = _column_stats(block, weight, t_sum, squares=wa)
+        pp[lo:lo + width], pd_[lo:lo + width] = _column_stats(block, weight, t_sum, squares=wa)
     return pp, pd_
 
+
+def _block_width(n_rows: int) -> int:
+    # The widest of _BLOCK_WIDTHS whose block holds at most _BLOCK_ELEMENTS entries of P.
+    return next((w for w in _BLOCK_WIDTHS if w * n_rows <= _BLOCK_ELEMENTS), _BLOCK_WIDTHS[-1])
