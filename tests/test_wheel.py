@@ -1,19 +1,26 @@
 """The package as a library: a wheel, installed into a fresh virtual environment with only its
 declared runtime dependencies, computes the kinematics and fits both estimators.
 
-The environment lives in ``build/wheel/`` and is rebuilt only when pyproject.toml, environment.txt
-(the constraints it installs under) or the Python version change; the wheel is rebuilt and
-re-checked only when the package or this test changes. Nothing changed: the earlier pass stands.
+The environment holds the runtime dependencies at the versions environment.txt pins, and nothing
+else: it is keyed by the pins, pyproject.toml and the Python version, and kept in the user's cache
+(``$XDG_CACHE_HOME/tricept-nb/wheel-envs``, or ``$TRICEPT_WHEEL_ENVS``), so that a fresh clone
+with the same pins reuses it rather than unpacking half a gigabyte again. The wheel is rebuilt,
+reinstalled into it and re-checked only when its content (every file of the package, the sdist's
+other files, the smoke script, this test) or the pins change; nothing changed: the earlier pass
+stands.
 """
 
 from __future__ import annotations
 
+import contextlib
 import email
 import fcntl
 import hashlib
+import os
 import shutil
 import subprocess
 import sys
+import tomllib
 import zipfile
 from pathlib import Path
 
@@ -47,6 +54,54 @@ def wheel_dir():
         yield folder
 
 
+def _env_home() -> Path:
+    if os.environ.get("TRICEPT_WHEEL_ENVS"):
+        return Path(os.environ["TRICEPT_WHEEL_ENVS"])
+    cache = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(cache) / "tricept-nb" / "wheel-envs"
+
+
+def _package_files() -> list[Path]:
+    # Every file the wheel is built from (the package's subpackages included), in a fixed order.
+    files = [p for p in (ROOT / "tricept_nb").rglob("*") if p.is_file() and "__pycache__" not in p.parts]
+    return sorted(files, key=lambda p: p.relative_to(ROOT).as_posix())
+
+
+_TAG = f"py{sys.version_info.major}{sys.version_info.minor}"
+
+
+@contextlib.contextmanager
+def _env_lock():
+    with (_env_home() / f"{_TAG}.lock").open("w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        yield
+
+
+def _runtime_env(deps_key: str, requirements: list[str]) -> Path:
+    """An environment of ``requirements`` at the pinned versions, for ``deps_key``, created once.
+
+    A ``complete`` marker is written last: an environment whose creation was killed is made
+    again. Environments of other pins for this Python are removed when a new one is made.
+    """
+    home = _env_home()
+    home.mkdir(parents=True, exist_ok=True)
+    venv = home / f"{_TAG}-{deps_key[:20]}"
+    with _env_lock():  # two clones testing at once build it once
+        done = venv / "complete"
+        if done.exists() and done.read_text() == deps_key:
+            return venv
+        for old in home.glob(f"{_TAG}-*"):
+            shutil.rmtree(old, ignore_errors=True)
+        # No pip inside: this process's pip installs into it (pip --python), which saves
+        # bootstrapping one.
+        _run(sys.executable, "-m", "venv", "--clear", "--without-pip", str(venv))
+        # --no-compile: byte-compiling sympy, scipy and pandas whole would take most of a minute.
+        _run(sys.executable, "-m", "pip", "--python", str(venv / "bin" / "python"), "install", "--quiet",
+             "--disable-pip-version-check", "--no-compile", "-c", str(ROOT / "environment.txt"), *requirements)
+        (venv / "complete").write_text(deps_key)
+    return venv
+
+
 def _build_wheel(out: Path) -> Path:
     src = out / "src"
     shutil.rmtree(src, ignore_errors=True)
@@ -64,9 +119,9 @@ def _build_wheel(out: Path) -> Path:
 
 
 def test_wheel_installs_alone_and_runs(wheel_dir):
-    package = sorted((ROOT / "tricept_nb").glob("*.py"))
     deps_key = _digest([ROOT / "pyproject.toml", ROOT / "environment.txt"])
-    key = _digest([*package, *(ROOT / n for n in SOURCES), SMOKE, Path(__file__)])
+    key = _digest([*_package_files(), *(ROOT / n for n in SOURCES), SMOKE, Path(__file__),
+                   ROOT / "environment.txt"])
     passed = wheel_dir / "passed"
     if passed.exists() and passed.read_text() == key:
         return
@@ -81,23 +136,18 @@ def test_wheel_installs_alone_and_runs(wheel_dir):
     assert {r.split(">")[0].split("<")[0].strip() for r in runtime} >= {"numpy", "scipy", "scikit-learn"}
     assert set(meta.get_all("Provides-Extra")) >= {"notebooks", "book", "test"}
 
-    venv = wheel_dir / "venv"
+    # The runtime dependencies the wheel declares, at the versions environment.txt pins.
+    venv = _runtime_env(deps_key, runtime)
     python = venv / "bin" / "python"
-    fresh = not python.exists() or (wheel_dir / "deps").read_text() != deps_key
-    if fresh:
-        (wheel_dir / "deps").unlink(missing_ok=True)
-        _run(sys.executable, "-m", "venv", "--clear", str(venv))
-        # The runtime dependencies the wheel declares, at the versions environment.txt pins.
-        # --no-compile: byte-compiling sympy, scipy and pandas whole would take most of a minute.
-        _run(str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check", "--no-compile",
-             "-c", str(ROOT / "environment.txt"), str(wheel))
-        (wheel_dir / "deps").write_text(deps_key)
-    else:
-        _run(str(python), "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-             "--no-deps", "--force-reinstall", str(wheel))
-    # -I: no PYTHONPATH, no user site, not the repository's own tricept_nb; run outside the tree.
-    out = _run(str(python), "-I", str(SMOKE), cwd=wheel_dir,
-               env={"PATH": "/usr/bin:/bin", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"})
+    # The wheel alone on top, its declared dependencies checked against what the environment
+    # holds: a runtime dependency the wheel declares but the environment lacks fails here.
+    with _env_lock():
+        _run(sys.executable, "-m", "pip", "--python", str(python), "install", "--quiet",
+             "--disable-pip-version-check", "--no-deps", "--force-reinstall", "--no-compile", str(wheel))
+        _run(sys.executable, "-m", "pip", "--python", str(python), "check", "--disable-pip-version-check")
+        # -I: no PYTHONPATH, no user site, not the repository's own tricept_nb; run outside the tree.
+        out = _run(str(python), "-I", str(SMOKE), cwd=wheel_dir,
+                   env={"PATH": "/usr/bin:/bin", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"})
     assert "wheel smoke test passed" in out
     passed.write_text(key)
 
@@ -105,8 +155,6 @@ def test_wheel_installs_alone_and_runs(wheel_dir):
 def test_pins_satisfy_the_declared_ranges():
     """environment.txt pins, with ==, every dependency pyproject.toml declares (and no other but
     the build backend), each inside its declared range."""
-    import tomllib
-
     from packaging.requirements import Requirement
     from packaging.utils import canonicalize_name
 
