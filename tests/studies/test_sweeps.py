@@ -34,7 +34,12 @@ def test_seed_runs_bit_identical_serial_and_two_processes(df):
     _same_runs(seed_runs(df, "MLP", [0, 1], n_jobs=2, backend="loky", **SMALL), reference)
 
 
-def test_geometry_sweep_on_two_workers_matches_the_serial_run_value_for_value():
+def test_geometry_sweep_on_two_workers_matches_the_serial_run_value_for_value(monkeypatch):
+    # 400 poses per geometry rather than the paper's 4818: the identity, not the accuracy, is
+    # under test (the threads share this process, so they see the smaller data set too).
+    from tricept_nb.studies import sensitivity
+
+    monkeypatch.setattr(sensitivity, "make_dataset", lambda g: make_dataset(g, n_samples=400))
     args = (2, (0,), 100)
     parallel = geometry_sweep(*args, n_jobs=2, backend="threading")
     pd.testing.assert_frame_equal(parallel, geometry_sweep(*args), check_exact=True)
