@@ -52,7 +52,8 @@ def test_every_figure_is_described_and_captioned_with_its_download_link(page):
         tag = figure[:figure.index(">") + 1]
         alt = re.search(r'\balt="([^"]*)"', tag)
         assert alt and alt[1].strip() and not re.search(r"\.(png|jpe?g|svg)$|_images/", alt[1]), tag[:200]
-        caption = re.search(r"<figcaption>(?:(?!</figcaption>).)*</figcaption>", figure[:4000], flags=re.S)
+        # The caption follows its image (after the whole player, for the animation).
+        caption = re.search(r"<figcaption>(?:(?!</figcaption>).)*</figcaption>", figure, flags=re.S)
         assert caption and "_downloads/" in caption[0], f"{tag[:120]}: no caption with a download link"
 
 

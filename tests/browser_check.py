@@ -253,9 +253,15 @@ INSPECT = r"""(() => {
   // Counts of verdicts: the badges of the report's rows, the summary's "(N)" after each badge,
   // and a line "N rows: n1 verdict1, n2 verdict2, ...".
   const counts = {badges: {}, summary: {}, line: null};
-  document.querySelectorAll('article table tbody .sd-badge').forEach(b => {
-    const v = b.textContent.trim();
-    counts.badges[v] = (counts.badges[v] || 0) + 1;
+  // Only the report's own tables (item | paper | companion | verdict): the headline table above
+  // them repeats some of their rows.
+  document.querySelectorAll('article table').forEach(t => {
+    const heads = [...t.querySelectorAll('thead th')].map(th => th.textContent.trim());
+    if (!heads.includes('companion')) return;
+    t.querySelectorAll('tbody .sd-badge').forEach(b => {
+      const v = b.textContent.trim();
+      counts.badges[v] = (counts.badges[v] || 0) + 1;
+    });
   });
   article.querySelectorAll('li').forEach(li => {
     const b = li.querySelector('.sd-badge');
