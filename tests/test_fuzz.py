@@ -659,6 +659,8 @@ def build_cases() -> list[Case]:
                                       {"kind": "share", "holds": []}, {"kind": "claim", "holds": 1}]}),
         _case("verdicts.band_side", lambda printed, runs: _m("verdicts").band_side(printed, runs),
               {"printed": 1.0, "runs": [0.5, 1.0, 1.5, 2.0]}, {"printed": "real", "runs": "seeds"}),
+        _case("verdicts.side_phrase", lambda side: _m("verdicts").side_phrase(side), {"side": "inside"},
+              {"side": "choice"}),
         _case("verdicts.band_verdict", lambda side, lo, hi: _m("verdicts").band_verdict(side, lo, hi),
               {"side": "inside", "lo": 1.0, "hi": 2.0}, {"side": "choice", "lo": "real", "hi": "real"}),
         _case("verdicts.claim_verdict", lambda holds: _m("verdicts").claim_verdict(holds), {"holds": True},

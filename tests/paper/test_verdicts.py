@@ -70,3 +70,11 @@ def test_the_rule_is_stated_with_its_numbers():
     assert "5 % to the 95 % quantile" in v.RULE and f"a factor {v.MAX_BAND_RATIO:g}" in v.RULE
     for word in v.VERDICTS:
         assert f"*{word}*" in v.RULE
+
+
+def test_inside_and_at_the_edge_read_alike():
+    # Their verdict is the same, and which of the two a value near a quantile gets is rounding's.
+    assert v.side_phrase("inside") == v.side_phrase("at the edge") == "inside or at the edge of"
+    assert v.side_phrase("below") == "below" and v.side_phrase("above") == "above"
+    with pytest.raises(ValueError, match="side='near'"):
+        v.side_phrase("near")

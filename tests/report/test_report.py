@@ -125,7 +125,7 @@ def test_rbf_rows_state_the_distribution_and_its_verdict():
     assert plateau["verdict"] == report.REPRODUCED and "flat (less than 10% lower) in 20 of them" in plateau["companion"]
     rows = {r["item"]: r for r in report.rbf_rows(_study(1.0, 1))}
     real = rows["RBF MSE, real data, 14 neurons"]
-    assert real["verdict"] == report.REPRODUCED and "lies inside that band" in real["companion"]
+    assert real["verdict"] == report.REPRODUCED and "lies inside or at the edge of that band" in real["companion"]
     # One run of 20 flat is 5 %: one run of ours could have shown the paper's plateau.
     plateau = rows["RBF plateau, Section 4.3"]
     assert plateau["verdict"] == report.REPRODUCED and "in 1 of them" in plateau["companion"]

@@ -27,9 +27,9 @@ def test_mlp_seed_verdict_on_both_sides():
     comparison = pd.DataFrame({"train MSE (median)": [1.0, 2.0], "test MSE (median)": [1.1, 2.0]})
     text = findings.mlp_seed_verdict(scalings, 5, 38, 4095, comparison)
     assert ("- Normalized data, scaling mean: training MSE 5–95 % 5e-09 – 2e-08 over 5 seeds; the paper's 1e-08 "
-            "lies inside that band: **reproduced**.") in text
+            "lies inside or at the edge of that band: **reproduced**.") in text
     assert "the paper's 0.001 lies below that band: **differs**." in text
-    assert "lies inside that band: **not testable** (the band spans more than a factor 10)." in text
+    assert "lies inside or at the edge of that band: **not testable** (the band spans more than a factor 10)." in text
     assert "no overfitting with 38 weights and 4095 rows of training and validation data" in text
     comparison["test MSE (median)"] = [3.0, 2.0]
     text = findings.mlp_seed_verdict(scalings.iloc[:1], 1, 38, 4095, comparison)

@@ -27,7 +27,7 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     ],
     "verdicts": [
         "BAND", "DIFFERS", "KINDS", "MATCHED", "MAX_BAND_RATIO", "NOT_TESTABLE", "REPRODUCED", "RULE", "USED",
-        "VERDICTS", "WRONG", "band_side", "band_verdict", "check_verdict", "claim_verdict", "judge"
+        "VERDICTS", "WRONG", "band_side", "band_verdict", "check_verdict", "claim_verdict", "judge", "side_phrase"
     ],
     "workspace": [
         "random_workspace_poses"

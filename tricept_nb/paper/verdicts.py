@@ -23,7 +23,8 @@ import numpy as np
 from ..validation import ParameterTypeError, check_real, check_real_sequence
 
 __all__ = ["REPRODUCED", "DIFFERS", "WRONG", "NOT_TESTABLE", "USED", "MATCHED", "VERDICTS", "KINDS", "RULE",
-           "BAND", "MAX_BAND_RATIO", "check_verdict", "claim_verdict", "band_side", "band_verdict", "judge"]
+           "BAND", "MAX_BAND_RATIO", "check_verdict", "claim_verdict", "band_side", "band_verdict", "judge",
+           "side_phrase"]
 
 #: What the paper prints or claims, and this companion computes the same (within the printed
 #: precision, or as a plausible draw of its runs: :data:`RULE`).
@@ -127,6 +128,15 @@ def band_side(printed: float, runs, quantiles=BAND) -> str:
 
     sides = {side(values), side(values[0::2]), side(values[1::2])}
     return sides.pop() if len(sides) == 1 else "at the edge"
+
+
+def side_phrase(side: str) -> str:
+    """How a sentence or table says where a printed number lies against a band: ``"inside"``
+    and ``"at the edge"`` read alike (``"inside or at the edge of"``), as their verdict is the
+    same and which of the two a value near a quantile gets is the machine's rounding draw."""
+    if side not in ("inside", "at the edge", "below", "above"):
+        raise ValueError(f"side={side!r} must be 'inside', 'at the edge', 'below' or 'above'")
+    return "inside or at the edge of" if side in ("inside", "at the edge") else side
 
 
 def band_verdict(side: str, lo: float, hi: float) -> str:

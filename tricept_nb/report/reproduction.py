@@ -31,6 +31,7 @@ from ..paper.verdicts import (
     band_side,
     check_verdict,
     judge,
+    side_phrase,
 )
 from ..pipeline.cache import cached
 from ..pipeline.provenance import read_manifest
@@ -267,7 +268,7 @@ def rbf_rows(study: dict) -> list[dict]:
         rows.append({"item": f"RBF MSE, {r['data']} data, {r['neurons']} neurons", "paper": _g(r["paper"]),
                      "companion": f"{MSE_USED} as the toolbox runs it, {r['runs']} runs ({r['draws']}): median "
                                   f"{r['median']:.2g}, 5–95 % {r['lo']:.2g} – {r['hi']:.2g}; the paper's value lies "
-                                  f"{r['side']} that band, below {r['above']} of the {r['runs']} runs" + reached
+                                  f"{side_phrase(r['side'])} that band, below {r['above']} of the {r['runs']} runs" + reached
                                   + " (chapter 4, What rounding decides)",
                      # The toolbox is what the paper ran; the other variants qualify the verdict.
                      "evidence": {"kind": "band", "printed": r["paper"], "runs": r["values"]},
@@ -309,7 +310,7 @@ def _network_rows(res: dict) -> list[dict]:
         if r["network"] != "MLP":
             continue
         companion = (f"{MSE_USED} over {len(SEEDS)} seeds and both trainlm scalings: median {r['median']:.2g}, "
-                     f"{_band_text(r)}; the paper's value lies {r['side']} that band (chapter 3, Which trainlm)")
+                     f"{_band_text(r)}; the paper's value lies {side_phrase(r['side'])} that band (chapter 3, Which trainlm)")
         rows.append({"item": f"MLP MSE, {r['data']} data", "paper": _g(r["paper"]), "companion": companion,
                      "evidence": {"kind": "band", "printed": r["paper"], "runs": r["values"]},
                      "short": f"{_band_text(r)} ({len(SEEDS)} seeds × 2 trainlm scalings)"})

@@ -19,7 +19,7 @@ from ..nets.rbf import NEWRB_PARAMS, NewRBRegressor
 from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS, dividerand
 from ..paper.printed import MLP, RBF
 from ..paper.trajectory import minmax_scaler
-from ..paper.verdicts import BAND, band_side, claim_verdict, judge
+from ..paper.verdicts import BAND, band_side, claim_verdict, judge, side_phrase
 from ..validation import (
     ParameterTypeError,
     check_array,
@@ -343,7 +343,7 @@ def scaling_table(by_scaling: dict) -> pd.DataFrame:
             paper = printed[data]
             rows.append({"jacobian_scaling": name, "data": data, "paper MSE": paper,
                          "train MSE (median)": float(np.median(train)), "train 5 %": lo, "train 95 %": hi,
-                         "paper lies": band_side(paper, train), "verdict": judge(
+                         "paper lies": side_phrase(band_side(paper, train)), "verdict": judge(
                              {"kind": "band", "printed": paper, "runs": train}),
                          "test MSE (median)": float(np.median(test)), "seeds": len(train)})
     return pd.DataFrame(rows)

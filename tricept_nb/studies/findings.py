@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..paper.verdicts import MAX_BAND_RATIO, NOT_TESTABLE, REPRODUCED
+from ..paper.verdicts import MAX_BAND_RATIO, NOT_TESTABLE, REPRODUCED, side_phrase
 from ..text import word_list
 
 __all__ = ["ROUNDING_FACTOR", "dense_agreement_finding", "error_distribution_verdict", "mlp_seed_verdict"]
@@ -75,7 +75,8 @@ def mlp_seed_verdict(scalings: pd.DataFrame, n_seeds: int, n_weights: int, n_tra
     """
     lines = []
     for r in scalings.to_dict("records"):
-        where = {"inside": "inside", "at the edge": "at the edge of", "below": "below", "above": "above"}[r["paper lies"]]
+        where = side_phrase(r["paper lies"]) if r["paper lies"] in ("inside", "at the edge", "below", "above") \
+            else r["paper lies"]
         lines.append(f"- {r['data'].capitalize()} data, scaling {r['jacobian_scaling']}: training MSE 5–95 % "
                      f"{r['train 5 %']:.2g} – {r['train 95 %']:.2g} over {n_seeds} seed{'s' if n_seeds != 1 else ''}; "
                      f"the paper's {r['paper MSE']:g} lies {where} that band: **{r['verdict']}**"
