@@ -75,6 +75,7 @@ def run_notebook(path: str | Path, output: str | Path, parameters: dict | None =
         raise ValueError(
             f"parameters: unknown parameter(s) {unknown} for {path.name}; it declares {sorted(known)}"
         )
+    kwargs.setdefault("kernel_manager_class", _patient_kernel_manager())
     try:
         return pm.execute_notebook(str(path), str(output), parameters=parameters,
                                    cwd=str(path.parent), progress_bar=False,
@@ -83,6 +84,22 @@ def run_notebook(path: str | Path, output: str | Path, parameters: dict | None =
         if _is_check_cell(output, exc.cell_index) and exc.ename in ("ValueError", "TypeError", "ParameterTypeError"):
             raise ParameterError(f"{path.name}: {exc.evalue}") from None
         raise
+
+
+#: Seconds a kernel may take to exit after the run before it is killed. Its exit handlers
+#: commit the run's figures (:func:`tricept_nb.pipeline.provenance.finish`); a kernel whose
+#: sweep left joblib workers to stop, on a loaded machine, takes longer than jupyter_client's
+#: 5 s, and a killed kernel leaves its figures staged.
+KERNEL_EXIT_S = 120.0
+
+
+def _patient_kernel_manager():
+    # nbclient's kernel manager, waiting KERNEL_EXIT_S for the kernel to exit.
+    from nbclient import NotebookClient
+    from traitlets import Float
+
+    base = NotebookClient.kernel_manager_class.default_value
+    return type("PatientKernelManager", (base,), {"shutdown_wait_time": Float(KERNEL_EXIT_S, config=True)})
 
 
 def _is_check_cell(output, index: int) -> bool:
