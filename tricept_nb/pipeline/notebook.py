@@ -94,12 +94,11 @@ KERNEL_EXIT_S = 120.0
 
 
 def _patient_kernel_manager():
-    # nbclient's kernel manager, waiting KERNEL_EXIT_S for the kernel to exit.
-    from nbclient import NotebookClient
+    # nbclient's kernel manager (the asynchronous one), waiting KERNEL_EXIT_S for the kernel to exit.
+    from jupyter_client.manager import AsyncKernelManager
     from traitlets import Float
 
-    base = NotebookClient.kernel_manager_class.default_value
-    return type("PatientKernelManager", (base,), {"shutdown_wait_time": Float(KERNEL_EXIT_S, config=True)})
+    return type("PatientKernelManager", (AsyncKernelManager,), {"shutdown_wait_time": Float(KERNEL_EXIT_S, config=True)})
 
 
 def _is_check_cell(output, index: int) -> bool:
