@@ -129,19 +129,17 @@ test:
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"
 
 # make test's steps, on two job slots: the longest chapter and the unit tests first, then the
-# other chapters as slots free; the report (it reads the other chapters' results) -> their
-# outputs compared -> README -> book -> browser check, with the JupyterLab check (it runs
-# chapter 1 live from its source) beside the report and the first of those steps, and the
-# book's HTML checks beside the browser check. These orderings hold only within make test:
+# other chapters as slots free; the report (it reads the other chapters' results) -> book ->
+# browser check, the longest chain, with the JupyterLab check (it runs chapter 1 live from its
+# source) beside the report, the outputs comparison and the README check beside the book, and
+# the book's HTML checks beside the browser check. These orderings hold only within make test:
 # each step also runs alone (make test-lab, ...).
 ifneq ($(filter test-steps,$(MAKECMDGOALS)),)
 test-lab: $(filter-out $(REPORT),$(EXECUTED))
-test-outputs: $(EXECUTED)
-test-readme: test-outputs
-test-book-render: test-readme
+test-book-render test-outputs test-readme: $(EXECUTED)
 test-browser-check test-book-checks: test-book-render
 endif
-test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-lab
+test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab
 
 test-unit: install
 	$(call begin,unit)

@@ -15,6 +15,7 @@ def main() -> int:
     for normalized in (True, False):
         split = experiments.make_split(df, normalized=normalized, seed=0)
         kind = "normalized" if normalized else "real"
+        out[f"lm_vs_gram_{kind}"] = bench.lm_vs_gram(split.x_train, split.y_train)
         out[f"lm_vs_dense_{kind}"] = bench.lm_vs_dense(split.x_train, split.y_train)
         out[f"lm_vs_scipy_{kind}"] = bench.lm_vs_scipy(split.x_train, split.y_train)
         out[f"newrb_vs_plain_{kind}"] = bench.newrb_vs_plain(split.x_train, split.y_train,

@@ -23,6 +23,7 @@ import select
 import shutil
 import tempfile
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -310,7 +311,7 @@ def inspect_book(binary: str, pages: list[Path], shots: Path = SHOTS, screens: d
     shots.mkdir(parents=True, exist_ok=True)
     results = {}
     with tempfile.TemporaryDirectory(prefix="tricept-chromium-") as profile:
-        browser = Browser(binary, Path(profile), shots / "chromium.log")
+        browser = Browser(binary, Path(profile), shots / f"chromium-{'-'.join(map(str, screens))}.log")
         try:
             target = browser.send("Target.createTarget", {"url": "about:blank"})["targetId"]
             session = browser.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
@@ -364,7 +365,11 @@ def seen():
         pytest.skip(f"browser checks skipped: no Chromium found; {INSTALL_HINT}")
     if not PAGES:
         pytest.fail("no book: run `make book` first")
-    return inspect_book(BINARY, PAGES)
+    # One browser per screen width, side by side: they share nothing, and each mostly waits on
+    # its own renderer.
+    with ThreadPoolExecutor(len(SCREENS)) as pool:
+        parts = list(pool.map(lambda item: inspect_book(BINARY, PAGES, screens=dict([item])), SCREENS.items()))
+    return {width: found for part in parts for width, found in part.items()}
 
 
 def _ids(page: Path) -> str:

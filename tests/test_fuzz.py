@@ -370,6 +370,10 @@ def build_cases() -> list[Case]:
               {"x": X, "y": Y, "epochs": 2, "hidden": 2, "seed": 0, "repeat": 1, "jacobian_scaling": "mean"},
               {"x": "array2d", "y": "array2d", "epochs": "count", "hidden": "count", "seed": "seed", "repeat": "count",
                "jacobian_scaling": "choice"}),
+        _case("bench.lm_vs_gram", lambda x, y, epochs, hidden, seed, repeat: _m("bench").lm_vs_gram(
+                  x, y, epochs=epochs, hidden=hidden, seed=seed, repeat=repeat),
+              {"x": X, "y": Y, "epochs": 2, "hidden": 2, "seed": 0, "repeat": 1},
+              {"x": "array2d", "y": "array2d", "epochs": "count", "hidden": "count", "seed": "seed", "repeat": "count"}),
         _case("bench.newrb_vs_plain", lambda x, y, spread, neurons, repeat: _m("bench").newrb_vs_plain(
                   x, y, spread=spread, neurons=neurons, repeat=repeat),
               {"x": X, "y": Y, "spread": 1.0, "neurons": 2, "repeat": 1},
@@ -745,6 +749,7 @@ NO_INPUT = {
               "TABLE2", "TABLE_COLUMNS", "TABLE_ROWS", "GOAL_ERROR", "MLP", "RBF", "ERROR_FRACTIONS"},
     "paths": {"build_dir", "figures_dir", "data_dir", "PACKAGE_DIR", "ROOT"},
     "rbf": {"RADBAS_HALF", "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"},
+    "bench": {"LM_GRAM_TARGET"},
     "mlp": {"JACOBIAN_SCALINGS", "MU_FLOOR", "LM_PARAMS", "DENSE_SUMMATIONS"},
     "validation": {"MAX_SAMPLES", "ParameterTypeError"},
     "speed": set(),

@@ -223,3 +223,18 @@ def test_dense_summation_orders_are_the_same_normal_equations():
     r = bench.lm_vs_dense(x, y, epochs=30, hidden=4, repeat=1)
     assert set(r["dense_spread_by"]) == set(DENSE_SUMMATIONS)
     assert r["dense_spread"] == max(r["dense_spread_by"].values()) < 1e-6
+
+
+def test_the_gram_baseline_has_the_fits_rows_and_parameters():
+    # bench.lm_vs_gram times JᵀJ of a Jacobian as large as the fit's: its training rows (the
+    # samples less the validation share) times the outputs, by the network's parameters.
+    from tricept_nb.studies import bench
+
+    x, y = _small_problem()
+    r = bench.lm_vs_gram(x, y, epochs=20, hidden=4, repeat=1)
+    n_train = len(x) - round(LMRegressor().validation_fraction * len(x))
+    s = y.shape[1] if y.ndim == 2 else 1
+    assert r["jacobian_shape"] == [n_train * s, 4 * x.shape[1] + 4 + s * 4 + s]
+    assert r["ratio_fit_over_gram"] == pytest.approx(r["fit_s"] / r["gram_s"])
+    assert r["within_target"] == (r["ratio_fit_over_gram"] <= bench.LM_GRAM_TARGET)
+    assert 1 <= r["epochs"] <= 20

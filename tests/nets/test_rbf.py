@@ -288,3 +288,21 @@ def test_the_output_layer_is_solved_on_the_whole_design():
         c, b, _ = solve_output_layer(design, y)
         assert c.tobytes() == coef.tobytes() and b.tobytes() == intercept.tobytes()
         assert np.mean((y - (design @ c + b)) ** 2) == m.loss_curve_[k - 1]
+
+
+def test_a_fit_after_another_on_the_same_rows_is_a_fresh_fit_to_the_bit():
+    # The candidate matrix of the last fit is reused, copied, by the next fit on the same rows
+    # and spread (the variants of one data set): what it gives must be what a fresh build gives,
+    # even after the first fit deflated its own copy in place.
+    from tricept_nb.nets import rbf
+
+    x, y, _ = _dwelling(2)
+    NewRBRegressor(spread=1.0, max_neurons=12).fit(x, y)
+    reused = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=12, selection="stable").fit(x, y))
+    again = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=12, selection="stable").fit(x, y))
+    rbf._LAST_CANDIDATES.clear()
+    fresh = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=12, selection="stable").fit(x, y))
+    assert reused == again == fresh
+    # Another spread is another matrix.
+    other = _fitted_bits(NewRBRegressor(spread=0.5, max_neurons=12, selection="stable").fit(x, y))
+    assert other != fresh

@@ -37,13 +37,15 @@ LM_PARAMS = {
 }
 
 
-def _activate(z: np.ndarray, kind: str) -> tuple[np.ndarray, np.ndarray]:
-    # Eq. (3) tanh and Eq. (4) logistic, with their derivatives.
-    if kind == "tansig":
-        h = np.tanh(z)
-        return h, 1.0 - h * h
-    h = 1.0 / (1.0 + np.exp(-z))
-    return h, h * (1.0 - h)
+def _activate(z: np.ndarray, kind: str, derivative: bool = True) -> tuple[np.ndarray, np.ndarray | None]:
+    # Eq. (3) tanh and Eq. (4) logistic, with their derivatives (None without ``derivative``).
+    h = np.tanh(z) if kind == "tansig" else 1.0 / (1.0 + np.exp(-z))
+    return h, (_derivative(h, kind) if derivative else None)
+
+
+def _derivative(h: np.ndarray, kind: str) -> np.ndarray:
+    # The transfer function's derivative from its output.
+    return 1.0 - h * h if kind == "tansig" else h * (1.0 - h)
 
 
 def nguyen_widrow(n_hidden: int, n_inputs: int, rng: np.random.Generator,
@@ -218,10 +220,14 @@ class LMRegressor(MultiOutputRegressor):
         i += s * h
         return w1, b1, w2, w[i:i + s]
 
-    def _forward(self, w, xn):
+    def _forward(self, w, xn, xn_t=None, derivative=True):
+        # The layers act on samples along the last axis (long inner loops); the outputs are
+        # returned as (n, ·) views. ``xn_t``: ``xn.T`` as a contiguous array, if at hand;
+        # without ``derivative`` the hidden derivative is None (the normal equations form it).
         w1, b1, w2, b2 = self._unpack(w)
-        hidden, dhidden = _activate(xn @ w1.T + b1, self.activation)
-        return hidden, dhidden, hidden @ w2.T + b2
+        hidden_t, dhidden_t = _activate(w1 @ (xn.T if xn_t is None else xn_t) + b1[:, np.newaxis], self.activation,
+                                        derivative)
+        return hidden_t.T, (None if dhidden_t is None else dhidden_t.T), (w2 @ hidden_t + b2[:, np.newaxis]).T
 
     def errors_and_jacobian(self, w, xn, tn, need_jacobian=True, forward=None):
         """The errors (n, s) in target units at weights ``w`` and their dense Jacobian
@@ -235,6 +241,8 @@ class LMRegressor(MultiOutputRegressor):
         err = (yn - tn) * scale
         if not need_jacobian:
             return err, None
+        if dhidden is None:
+            dhidden = _derivative(hidden, self.activation)
         _, _, w2, _ = self._unpack(w)
         n, r = xn.shape
         h, s = self.hidden_layer_size, self._n_out
@@ -275,21 +283,28 @@ class LMRegressor(MultiOutputRegressor):
         not couple to each other.
         """
         _, _, w2, _ = self._unpack(w)
-        hidden, dhidden, yn = forward if forward is not None else self._forward(w, xt[:, :-1])
+        n, h = len(xt), self.hidden_layer_size
+        # Samples along the last axis: Zᵀ[(j, i), n] is built with long inner loops and its
+        # Gram matrix by one product (xt's transpose is the same every epoch, kept in layout).
+        xt_t = layout.get("xt_t")
+        if xt_t is None or xt_t.shape[1] != n:
+            xt_t = np.ascontiguousarray(xt.T)
+        hidden, dhidden, yn = forward if forward is not None else self._forward(w, xt[:, :-1], xt_t[:-1])
+        if dhidden is None:
+            dhidden = _derivative(hidden.T, self.activation).T
         scale = 1.0 / self.y_scale_
         err = (yn - tn) * scale
-        n, h = len(xt), self.hidden_layer_size
-        ht = np.empty((n, h + 1))
-        ht[:, :h], ht[:, h] = hidden, 1.0
-        z = (dhidden[:, :, np.newaxis] * xt[:, np.newaxis, :]).reshape(n, -1)
-        zh, hh = z.T @ ht, ht.T @ ht
+        ht_t = np.empty((h + 1, n))
+        ht_t[:h], ht_t[h] = hidden.T, 1.0
+        z_t = (np.ascontiguousarray(dhidden.T)[:, np.newaxis, :] * xt_t[np.newaxis, :, :]).reshape(-1, n)
+        zh, hh = z_t @ ht_t.T, ht_t @ ht_t.T
         neuron = layout["neuron"]
         c = (w2.T * scale**2) @ w2
         jj = np.zeros((w.size, w.size))
-        jj[layout["hh"]] = (z.T @ z) * c[neuron][:, neuron]
+        jj[layout["hh"]] = (z_t @ z_t.T) * c[neuron][:, neuron]
         je = np.empty(w.size)
         je[layout["hid"]] = ((dhidden * ((err * scale) @ w2)).T @ xt).ravel()
-        he = ht.T @ err  # (h + 1, s)
+        he = ht_t @ err  # (h + 1, s)
         for k, sk in enumerate(scale):
             jj[layout["oo"][k]] = sk**2 * hh
             cross = (sk**2 * w2[k, neuron])[:, np.newaxis] * zh
@@ -344,11 +359,11 @@ class LMRegressor(MultiOutputRegressor):
             return err, jac.T @ jac, jac.T @ err.ravel()
         return self._normal_equations(w, xt, tt, layout, forward)
 
-    def _perf(self, w, x, t) -> float:
-        return self._perf_and_forward(w, x, t)[0]
+    def _perf(self, w, x, t, x_t=None) -> float:
+        return self._perf_and_forward(w, x, t, x_t)[0]
 
-    def _perf_and_forward(self, w, x, t) -> tuple[float, tuple]:
-        forward = self._forward(w, x)
+    def _perf_and_forward(self, w, x, t, x_t=None) -> tuple[float, tuple]:
+        forward = self._forward(w, x, x_t, derivative=False)
         err = self.errors_and_jacobian(w, x, t, False, forward)[0]
         return float(np.mean(err**2)), forward
 
@@ -357,6 +372,8 @@ class LMRegressor(MultiOutputRegressor):
         # then μ raised until a step lowers the MSE without a singular-matrix warning.
         xt = np.hstack([x_train, np.ones((len(x_train), 1))])
         layout = self._layout(x_train.shape[1])
+        layout["xt_t"] = np.ascontiguousarray(xt.T)
+        xv_t = np.ascontiguousarray(xv.T)
         n_err = tt.size
         per_error = 1.0 / n_err if self.jacobian_scaling == "mean" else 1.0
         mu = float(self.mu)
@@ -375,7 +392,7 @@ class LMRegressor(MultiOutputRegressor):
             mus.append(mu)
             grads.append(grad)
             if has_val:
-                vperf = self._perf(w, xv, tv)
+                vperf = self._perf(w, xv, tv, xv_t)
                 vlosses.append(vperf)
                 # nntraining.validation: a better validation MSE resets the count, only a
                 # strictly worse one raises it.
@@ -402,7 +419,7 @@ class LMRegressor(MultiOutputRegressor):
                 step = _solve_damped(jj, mu, je)
                 if step is not None:
                     w_new = w - step
-                    perf_new, forward = self._perf_and_forward(w_new, x_train, tt)
+                    perf_new, forward = self._perf_and_forward(w_new, x_train, tt, layout["xt_t"][:-1])
                     if perf_new < perf:
                         w = w_new
                         mu = max(mu * self.mu_dec, MU_FLOOR)

@@ -29,6 +29,8 @@ the minimum-norm least squares instead of the basic solution.
 
 from __future__ import annotations
 
+import hashlib
+
 import numpy as np
 import scipy.linalg
 from scipy.spatial.distance import cdist
@@ -226,8 +228,7 @@ class NewRBRegressor(MultiOutputRegressor):
         taken = np.zeros(len(rows), dtype=int)
         t_sum = np.zeros((len(rows), t.shape[1]))
         np.add.at(t_sum, members, t)
-        p = np.asfortranarray(radbas_design(rows, rows, self.spread))
-        pp, pd_ = _column_stats(p, weight, t_sum)
+        p, pp, pd_ = _candidates(rows, self.spread, weight, t_sum)
         norms2 = pp.copy()  # |A_j|², for the stable tolerance
         dd = np.sum(t * t, axis=0)
         stable = self.selection == "stable"
@@ -310,6 +311,24 @@ class NewRBRegressor(MultiOutputRegressor):
 #: the width, and the result is the same to the bit (tests/nets/test_rbf.py checks it).
 _BLOCK_WIDTHS = (32, 16, 8)
 _BLOCK_ELEMENTS = 40_000
+
+
+#: The last candidate matrix built (its key, P, PP and Pᵀd), for a fit on the same rows with the
+#: same spread right after (the variants of one data set): copied, not recomputed, to the bit.
+_LAST_CANDIDATES: list = []
+
+
+def _candidates(rows: np.ndarray, spread: float, weight: np.ndarray, t_sum: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # The radbas design of every candidate centre at every distinct row (Fortran order: a
+    # candidate's column is contiguous) and its column statistics, as a fresh copy.
+    key = hashlib.sha256(b"".join(np.ascontiguousarray(a).tobytes() for a in (rows, weight, t_sum))
+                         + repr((rows.shape, t_sum.shape, float(spread))).encode()).digest()
+    if not _LAST_CANDIDATES or _LAST_CANDIDATES[0] != key:
+        p = np.asfortranarray(radbas_design(rows, rows, spread))
+        _LAST_CANDIDATES[:] = [key, p, *_column_stats(p, weight, t_sum)]
+    _, p, pp, pd_ = _LAST_CANDIDATES
+    return np.array(p, order="F"), pp.copy(), pd_.copy()
 
 
 def _column_stats(p: np.ndarray, weight: np.ndarray, t_sum: np.ndarray, squares: np.ndarray | None = None

@@ -11,7 +11,7 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "trajectory_findings"
     ],
     "bench": [
-        "lm_vs_dense", "lm_vs_scipy", "newrb_vs_plain"
+        "LM_GRAM_TARGET", "lm_vs_dense", "lm_vs_gram", "lm_vs_scipy", "newrb_vs_plain"
     ],
     "compiled": [
         "compiled_beside_python", "compiled_closed_form", "compiled_mlp", "compiled_rbf", "compiled_speed_report",

@@ -16,7 +16,7 @@ from ..pipeline.timing import MAX_REPEAT as _MAX_REPEAT
 from ..pipeline.timing import best_time
 from ..validation import check_array, check_int, check_real
 
-__all__ = ["lm_vs_scipy", "lm_vs_dense", "newrb_vs_plain"]
+__all__ = ["lm_vs_scipy", "lm_vs_dense", "lm_vs_gram", "newrb_vs_plain", "LM_GRAM_TARGET"]
 
 
 def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int = 5, seed: int = 0,
@@ -105,6 +105,41 @@ def lm_vs_dense(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
         "same_mu": bool(np.array_equal(ours.mu_curve_[:n], dense.mu_curve_[:n])),
         "dense_spread": max(spread.values()), "dense_spread_by": spread,
     }
+
+
+#: The most ``LMRegressor``'s fit may take, in units of forming the dense ``JᵀJ`` once per epoch.
+LM_GRAM_TARGET = 1.5
+
+
+def lm_vs_gram(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int = 5, seed: int = 0,
+               repeat: int = 5) -> dict:
+    """``LMRegressor``'s whole fit of ``epochs`` epochs against one matrix product per epoch:
+    the dense ``JᵀJ`` formed ``epochs`` times from a Jacobian already at hand.
+
+    The product is the floor of any LM that forms the dense normal equations; the fit also
+    runs the forward passes, the validation, the damped solves and every rejected step.
+    ``ratio_fit_over_gram`` is held against :data:`LM_GRAM_TARGET`. The Jacobian has as many
+    rows as the fit trains on (the samples less the validation share), at the start weights.
+    """
+    x, y = _check_xy(x, y, epochs=(epochs, 1, 10**6), hidden=(hidden, 1, 10**4), seed=(seed, 0, 2**63 - 1),
+                     repeat=(repeat, 1, _MAX_REPEAT))
+    kwargs = dict(hidden_layer_size=hidden, max_epochs=epochs, random_state=seed)
+    t_fit, model = best_time(lambda: LMRegressor(**kwargs).fit(x, y), repeat)
+    start = LMRegressor(**{**kwargs, "max_epochs": 0}).fit(x, y)
+    n_train = len(x) - int(round(start.validation_fraction * len(x)))
+    xn = (x[:n_train] - start.x_min_) * start.x_scale_ - 1.0
+    tn = (y[:n_train].reshape(n_train, -1) - start.y_min_) * start.y_scale_ - 1.0
+    _, jac = start.errors_and_jacobian(start.weights_, xn, tn)
+
+    def gram():
+        with threadpool_limits(limits=1, user_api="blas"):
+            for _ in range(epochs):
+                jac.T @ jac
+
+    t_gram, _ = best_time(gram, repeat)
+    return {"fit_s": t_fit, "gram_s": t_gram, "ratio_fit_over_gram": t_fit / t_gram,
+            "target": LM_GRAM_TARGET, "within_target": bool(t_fit / t_gram <= LM_GRAM_TARGET),
+            "epochs": int(model.n_iter_), "jacobian_shape": list(jac.shape)}
 
 
 def newrb_vs_plain(x: np.ndarray, y: np.ndarray, *, spread: float, neurons: int = 20,
