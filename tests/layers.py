@@ -175,7 +175,8 @@ def write_exports(package: Path) -> list[Path]:
         body = "".join(f'    "{m}": [\n' + "".join(f"        {w}\n" for w in textwrap.wrap(
             ", ".join(f'"{n}"' for n in names), 110)) + "    ],\n" for m, names in exports.items())
         text = init.read_text()
-        new = re.sub(r"(attach\(__name__, \{\n).*?(\}\)\n)", lambda m: m.group(1) + body + m.group(2), text, flags=re.S)
+        new = re.sub(r"(attach\(__name__, \{\n).*?(\}\)\n)", lambda m, body=body: m.group(1) + body + m.group(2),
+                     text, flags=re.S)
         if new != text:
             init.write_text(new)
             changed.append(init)

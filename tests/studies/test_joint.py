@@ -49,7 +49,7 @@ def _fake_study(worst, q1_z, bound):
     # Two members of one solution; q1's median at q1_z precisions; bound for q1 at `bound`.
     cells = J.fit_cells()
     rows = []
-    for seed, w in enumerate(worst):
+    for seed, _w in enumerate(worst):
         for r, s, v, p in cells:
             z = q1_z if (r, s) == ("q1", "median") else 0.0
             rows.append({"solution": "S", "seed": seed, "row": r, "statistic": s, "printed": v, "precision": p,
