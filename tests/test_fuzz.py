@@ -783,7 +783,7 @@ FROM_RESULTS = {
     "experiments": {"fraction_holds", "scaling_table"},
     "scaled": {"free_variables", "rbf_rounding_bound"},
     "rounding": {"distribution_table", "paper_side", "side_verdict", "seed_spread", "repeat_pick_summary",
-                 "plateau_distribution", "distribution_sentence", "distribution_verdicts", "plateau_holds",
+                 "plateau_distribution", "plateau_flags", "distribution_sentence", "distribution_verdicts", "plateau_holds",
                  "plateau_sentence", "repeat_pick_sentence", "draws_phrase"},
 }
 NO_INPUT.update({

@@ -135,6 +135,8 @@ def test_plateau_sentence_on_both_sides_of_the_share():
         runs = pd.concat([base, _runs({"toolbox": at20}, neurons=20)])
         row = rounding.plateau_distribution(runs).iloc[0]
         assert row["flat runs"] == flat and row["runs"] == 100
+        flags = rounding.plateau_flags(runs)
+        assert flags == [k < flat for k in range(100)]
         s = rounding.plateau_sentence(row)
         assert f"in {flat} of 100 runs" in s and s.endswith(f'Verdict on "no change": **{verdict}**.')
         assert ("one run could have shown the paper's plateau" in s) == (flat >= 5)

@@ -237,7 +237,8 @@ class NewRBRegressor(MultiOutputRegressor):
         used: list[int] = []
         losses, scores, ranks, path = [], [], [], []
         stop = "max_neurons"
-        for _ in range(min(self.max_neurons, int(copies.sum()))):
+        n_steps = min(self.max_neurons, int(copies.sum()))
+        for step in range(n_steps):
             with np.errstate(divide="ignore", invalid="ignore"):
                 e = pd_**2 / (pp[:, np.newaxis] * dd[np.newaxis, :])
             if stable:
@@ -259,7 +260,6 @@ class NewRBRegressor(MultiOutputRegressor):
             taken[pick] += 1
             used.append(int(np.flatnonzero(members == pick)[taken[pick] - 1]))
             scores.append(float(score[pick]))
-            pp, pd_ = _deflate(p, w, weight, t_sum)
             # The new neuron's column only: each entry of the design is computed on its own, so
             # appending it gives the matrix radbas_design(X, X[used]) gives, bit for bit.
             design = np.hstack([design, radbas_design(X, X[used[-1:]], self.spread)])
@@ -274,6 +274,10 @@ class NewRBRegressor(MultiOutputRegressor):
             if not copies.any():
                 stop = "exhausted"
                 break
+            # The remaining candidates deflated against the new neuron, for the next pick (none
+            # after the last).
+            if step < n_steps - 1:
+                pp, pd_ = _deflate(p, w, weight, t_sum)
         if not used:
             raise ValueError("no candidate centre explains any of the targets (all scores are 0): "
                              "are the targets all zero?")

@@ -278,7 +278,7 @@ def rbf_rows(study: dict) -> list[dict]:
     plateau = rounding.plateau_distribution(runs)
     real = plateau[plateau.data == "real"].set_index("variant")
     tb, st = real.loc["toolbox"], real.loc["stable selection"]
-    flat = _plateau_flags(runs)
+    flat = rounding.plateau_flags(runs)
     rows.append({"item": "RBF plateau, Section 4.3", "paper": f"no change after {n_after} neurons (real data)",
                  "companion": f"MSE({n_until})/MSE({n_after}) as the toolbox runs it, {tb['runs']} runs "
                               f"({rounding.draws_phrase(study)}): median {tb['median']:.2g}, 5–95 % "
@@ -288,16 +288,6 @@ def rbf_rows(study: dict) -> list[dict]:
                  "evidence": {"kind": "share", "holds": flat},
                  "short": f"flat in {int(tb['flat runs'])} of {int(tb['runs'])} runs ({rounding.draws_phrase(study)})"})
     return _judged(rows)
-
-
-def _plateau_flags(runs: pd.DataFrame) -> list[bool]:
-    # Per toolbox run on real data: whether MSE(20) is within FLAT_SHARE of MSE(14), as
-    # rounding.plateau_distribution counts its flat runs.
-    n_after, n_until = RBF["neurons_at_mse_real"], RBF["max_neurons"]
-    sub = runs[(runs.data == "real") & (runs.variant == "toolbox")]
-    wide = sub.pivot_table(index=["seed", "draw"], columns="neurons", values="train MSE", aggfunc="first")
-    ratio = (wide[n_until] / wide[n_after]).to_numpy()
-    return [bool(x > 1 - ex.FLAT_SHARE) for x in ratio]
 
 
 #: How close to the printed epoch a run's breakpoint must fall to show the paper's.

@@ -26,12 +26,20 @@ from ..nets.rbf import NEWRB_PARAMS, NewRBRegressor, radbas_design, solve_output
 from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS
 from ..paper.printed import RBF
 from ..paper.verdicts import BAND, DIFFERS, REPRODUCED, band_side, band_verdict
-from ..validation import check_count, check_dataframe, check_int_sequence, check_real, check_real_sequence, check_seed
+from ..validation import (
+    check_choice,
+    check_count,
+    check_dataframe,
+    check_int_sequence,
+    check_real,
+    check_real_sequence,
+    check_seed,
+)
 from .experiments import FLAT_SHARE, RBF_VARIANTS, make_split
 from .sweeps import check_n_jobs, run_sweep
 
 __all__ = ["N_DRAWS", "N_JOBS", "QUANTILES", "row_order", "rounding_draw", "rounding_study", "distribution_table",
-           "paper_side", "side_verdict", "seed_spread", "repeat_pick_summary", "plateau_distribution",
+           "paper_side", "side_verdict", "seed_spread", "repeat_pick_summary", "plateau_distribution", "plateau_flags",
            "distribution_sentence", "distribution_verdicts", "plateau_holds", "plateau_sentence",
            "repeat_pick_sentence", "draws_phrase", "PAPER_AT"]
 
@@ -298,8 +306,28 @@ def plateau_distribution(runs: pd.DataFrame, after: int = RBF["neurons_at_mse_re
             r = sub[sub.variant == variant].ratio.to_numpy()
             rows.append({"data": data, "variant": variant, f"{lo:.0%}": float(np.quantile(r, lo)),
                          "median": float(np.median(r)), f"{hi:.0%}": float(np.quantile(r, hi)),
-                         "flat runs": int(np.sum(r > 1 - FLAT_SHARE)), "runs": len(r)})
+                         "flat runs": int(np.sum(_is_flat(r))), "runs": len(r)})
     return pd.DataFrame(rows)
+
+
+def _is_flat(ratio: np.ndarray) -> np.ndarray:
+    # The plateau's one rule: MSE(until) less than FLAT_SHARE below MSE(after).
+    return ratio > 1 - FLAT_SHARE
+
+
+def plateau_flags(runs: pd.DataFrame, data: str = "real", variant: str = "toolbox",
+                  after: int = RBF["neurons_at_mse_real"], until: int = RBF["max_neurons"]) -> list[bool]:
+    """Per run of ``variant`` on ``data`` (seeds × draws, in that order): whether it is flat from
+    ``after`` to ``until`` neurons, as :func:`plateau_distribution` counts its ``flat runs``."""
+    runs = check_dataframe(runs, "runs", ("data", "seed", "draw", "variant", "neurons", "train MSE"),
+                           max_rows=10_000_000)
+    check_choice(data, "data", ("normalized", "real"))
+    check_choice(variant, "variant", tuple(runs.variant.unique()))
+    sub = runs[(runs.data == data) & (runs.variant == variant)]
+    wide = sub.pivot_table(index=["seed", "draw"], columns="neurons", values="train MSE", aggfunc="first")
+    if after not in wide.columns or until not in wide.columns:
+        raise ValueError(f"runs must hold the MSE at after={after} and until={until} neurons")
+    return [bool(x) for x in _is_flat((wide[until] / wide[after]).to_numpy())]
 
 
 def _runs_phrase(row) -> str:
