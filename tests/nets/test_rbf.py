@@ -306,3 +306,42 @@ def test_a_fit_after_another_on_the_same_rows_is_a_fresh_fit_to_the_bit():
     # Another spread is another matrix.
     other = _fitted_bits(NewRBRegressor(spread=0.5, max_neurons=12, selection="stable").fit(x, y))
     assert other != fresh
+
+
+@pytest.mark.parametrize("selection", ["toolbox", "stable"])
+def test_solving_at_some_counts_gives_those_networks_to_the_bit(selection):
+    # The picks never read the output layer: solved only at 3 and 9 neurons (and the last),
+    # the networks there are those of a fit that solves after every neuron, bit for bit.
+    x, y, _ = _dwelling(3)
+    every = NewRBRegressor(spread=1.0, max_neurons=12, selection=selection).fit(x, y)
+    some = NewRBRegressor(spread=1.0, max_neurons=12, selection=selection, solve_at=(3, 9)).fit(x, y)
+    assert some.center_indices_.tolist() == every.center_indices_.tolist()
+    assert some.score_curve_.tobytes() == every.score_curve_.tobytes()
+    solved = [k for k in range(1, 13) if not np.isnan(some.loss_curve_[k - 1])]
+    assert solved == [3, 9, 12]
+    assert [r for r in some.rank_curve_ if r >= 0] == [every.rank_curve_[k - 1] for k in solved]
+    for k in solved:
+        assert some.loss_curve_[k - 1] == every.loss_curve_[k - 1]
+    assert some.coef_.tobytes() == every.coef_.tobytes() and some.intercept_.tobytes() == every.intercept_.tobytes()
+    staged = list(some.staged_predict(x))
+    full = list(every.staged_predict(x))
+    assert [k for k, p in enumerate(staged, start=1) if p is not None] == solved
+    for k in solved:
+        assert staged[k - 1].tobytes() == full[k - 1].tobytes()
+    assert some.predict(x).tobytes() == every.predict(x).tobytes()
+
+
+def test_a_growth_that_stops_early_still_solves_its_last_network():
+    # Two distinct inputs: the growth runs out of candidates after two neurons; the network it
+    # ends with is solved even though solve_at names a later count only.
+    x = np.array([[0.0, 0.0], [1.0, 0.0]])
+    y = np.array([[1.0], [2.0]])
+    m = NewRBRegressor(spread=1.0, max_neurons=5, candidates="distinct", solve_at=(5,)).fit(x, y)
+    assert m.n_iter_ == 2 and not np.isnan(m.loss_curve_[-1])
+    assert_allclose(m.predict(x), y, atol=1e-9)
+
+
+def test_solve_at_needs_a_zero_goal():
+    x, y, _ = _dwelling(1)
+    with pytest.raises(ValueError, match=r"solve_at=\(3,\) needs goal=0"):
+        NewRBRegressor(goal=1e-3, solve_at=(3,)).fit(x, y)

@@ -37,7 +37,14 @@ from scipy.spatial.distance import cdist
 from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
 
-from ..validation import MAX_SAMPLES, check_array, check_choice, check_estimator_params, check_real
+from ..validation import (
+    MAX_SAMPLES,
+    check_array,
+    check_choice,
+    check_estimator_params,
+    check_int_sequence,
+    check_real,
+)
 from .base import MultiOutputRegressor, check_predict_data
 
 __all__ = ["NewRBRegressor", "radbas_design", "solve_output_layer", "RADBAS_HALF",
@@ -137,6 +144,13 @@ class NewRBRegressor(MultiOutputRegressor):
         Sum over the rows of a repeated input once, weighted by its count (fewer operations;
         the same algorithm, rounded differently). ``False`` treats every row separately, as
         a plain transcription does — slower where the inputs repeat.
+    solve_at : sequence of int or None, default None
+        Neuron counts after which the output layer is solved. ``None``: after every neuron, as
+        ``designrb`` does to test its goal. A sequence (only with ``goal=0``, which no MSE can
+        fall below) solves it only there and at the last count: the picks do not depend on the
+        output layer, so the networks at those counts are the same to the bit, for the cost of
+        a few least-squares solves instead of one per neuron. ``loss_curve_`` is then NaN and
+        ``rank_curve_`` −1 at the other counts, and :meth:`staged_predict` yields None there.
 
     Attributes
     ----------
@@ -165,7 +179,7 @@ class NewRBRegressor(MultiOutputRegressor):
     """
 
     def __init__(self, spread=1.0, goal=0.0, max_neurons=20, candidates="all",
-                 selection="toolbox", solver="qr", tol=1e-12, group_repeats=True):
+                 selection="toolbox", solver="qr", tol=1e-12, group_repeats=True, solve_at=None):
         self.spread = spread
         self.goal = goal
         self.max_neurons = max_neurons
@@ -174,6 +188,7 @@ class NewRBRegressor(MultiOutputRegressor):
         self.solver = solver
         self.tol = tol
         self.group_repeats = group_repeats
+        self.solve_at = solve_at
 
     def _check_params(self) -> None:
         check_estimator_params(self, NEWRB_PARAMS)
@@ -195,6 +210,11 @@ class NewRBRegressor(MultiOutputRegressor):
         for name, allowed in (("candidates", CANDIDATES), ("selection", SELECTIONS), ("solver", SOLVERS)):
             if getattr(self, name) not in allowed:
                 raise ValueError(f"{name}={getattr(self, name)!r} must be one of {allowed}")
+        if self.solve_at is not None:
+            check_int_sequence(self.solve_at, "solve_at", minimum=1)
+            if self.goal > 0:
+                raise ValueError(f"solve_at={self.solve_at!r} needs goal=0: a goal of {self.goal!r} is tested "
+                                 "on the MSE after every neuron")
 
     def fit(self, X, y):
         """Grow the network on ``X`` (n_samples, n_features) and ``y``."""
@@ -238,6 +258,7 @@ class NewRBRegressor(MultiOutputRegressor):
         losses, scores, ranks, path = [], [], [], []
         stop = "max_neurons"
         n_steps = min(self.max_neurons, int(copies.sum()))
+        solve_at = None if self.solve_at is None else set(self.solve_at)
         for step in range(n_steps):
             with np.errstate(divide="ignore", invalid="ignore"):
                 e = pd_**2 / (pp[:, np.newaxis] * dd[np.newaxis, :])
@@ -263,10 +284,13 @@ class NewRBRegressor(MultiOutputRegressor):
             # The new neuron's column only: each entry of the design is computed on its own, so
             # appending it gives the matrix radbas_design(X, X[used]) gives, bit for bit.
             design = np.hstack([design, radbas_design(X, X[used[-1:]], self.spread)])
-            coef, intercept, rank = solve_output_layer(design, t, self.solver)
-            path.append((coef, intercept))
-            losses.append(float(np.mean((t - (design @ coef + intercept)) ** 2)))
-            ranks.append(rank)
+            if solve_at is None or len(used) in solve_at or step == n_steps - 1:
+                solved = _solved(design, t, self.solver)
+            else:
+                solved = None
+            path.append(solved and solved[:2])
+            losses.append(solved[3] if solved else np.nan)
+            ranks.append(solved[2] if solved else -1)
             # designrb tests the goal from the second neuron on.
             if len(used) > 1 and losses[-1] < self.goal:
                 stop = "goal"
@@ -281,9 +305,12 @@ class NewRBRegressor(MultiOutputRegressor):
         if not used:
             raise ValueError("no candidate centre explains any of the targets (all scores are 0): "
                              "are the targets all zero?")
+        if path[-1] is None:  # stopped early (exhausted, or nothing left to add): solve the last count
+            coef, intercept, ranks[-1], losses[-1] = _solved(design, t, self.solver)
+            path[-1] = (coef, intercept)
         self.center_indices_ = np.array(used)
         self.centres_ = X[used].copy()
-        self.coef_, self.intercept_ = coef, intercept
+        self.coef_, self.intercept_ = path[-1]
         self.loss_curve_ = np.array(losses)
         self.score_curve_ = np.array(scores)
         self.rank_curve_ = np.array(ranks)
@@ -300,12 +327,13 @@ class NewRBRegressor(MultiOutputRegressor):
         return self._output(y)
 
     def staged_predict(self, X):
-        """Outputs for ``X`` of the network after each neuron, as it was grown (a generator)."""
+        """Outputs for ``X`` of the network after each neuron, as it was grown (a generator; None
+        at a count whose output layer was not solved, see ``solve_at``)."""
         check_is_fitted(self, "coef_")
         X = check_predict_data(self, X)
         a = radbas_design(X, self.centres_, self.spread)
-        for k, (coef, intercept) in enumerate(self._path, start=1):
-            yield self._output(a[:, :k] @ coef + intercept)
+        for k, solved in enumerate(self._path, start=1):
+            yield None if solved is None else self._output(a[:, :k] @ solved[0] + solved[1])
 
 
 #: Candidate columns per pass of the deflation: a block of P and its buffer stay in a core's L2
@@ -315,6 +343,12 @@ class NewRBRegressor(MultiOutputRegressor):
 #: the width, and the result is the same to the bit (tests/nets/test_rbf.py checks it).
 _BLOCK_WIDTHS = (32, 16, 8)
 _BLOCK_ELEMENTS = 40_000
+
+
+def _solved(design: np.ndarray, t: np.ndarray, solver: str) -> tuple[np.ndarray, np.ndarray, int, float]:
+    # The output layer on the design so far, its rank and its training MSE.
+    coef, intercept, rank = solve_output_layer(design, t, solver)
+    return coef, intercept, rank, float(np.mean((t - (design @ coef + intercept)) ** 2))
 
 
 #: The last candidate matrix built (its key, P, PP and Pᵀd), for a fit on the same rows with the

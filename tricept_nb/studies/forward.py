@@ -122,7 +122,7 @@ def train_surrogates(geometry: TriceptGeometry, *, n_train: int = N_SAMPLES, see
     sq, sp = minmax_scaler(q), minmax_scaler(poses)
     x, y = sq.transform(q), sp.transform(poses)
     mlp = LMRegressor(hidden_layer_size=hidden, max_epochs=500, random_state=seed).fit(x, y)
-    rbf = NewRBRegressor(spread=0.5, max_neurons=neurons).fit(x, y)
+    rbf = NewRBRegressor(spread=0.5, max_neurons=neurons, solve_at=(neurons,)).fit(x, y)
     return [Surrogate(f"MLP 3-{hidden}-3 (LM)", mlp, sq, sp), Surrogate(f"RBF {neurons} neurons", rbf, sq, sp)]
 
 

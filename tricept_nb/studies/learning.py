@@ -134,7 +134,7 @@ def rbf_curve(geometry_preset: str, n_samples: int, neurons=(10, 25, 50, 100, 20
         raise ValueError(f"neurons={neurons!r}: none is at most n_samples={len(x)}")
     poses = evaluation_poses(n_eval, seed)
     exact = inverse_kinematics(poses, geometry)
-    model = NewRBRegressor(spread=spread, max_neurons=counts[-1])
+    model = NewRBRegressor(spread=spread, max_neurons=counts[-1], solve_at=counts)
     start = time.perf_counter()
     model.fit(sx.transform(x), sy.transform(y))
     fit_s = time.perf_counter() - start

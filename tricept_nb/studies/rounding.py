@@ -115,7 +115,9 @@ def rounding_draw(df: pd.DataFrame, normalized: bool, seed: int, draw: int, *, n
     runs, picks = [], []
     with threadpool_limits(limits=1, user_api="blas"):
         for variant in _FITTED:
-            m = NewRBRegressor(spread=spread, max_neurons=neurons, **RBF_VARIANTS[variant]).fit(x, y)
+            # Only the counts of ``at`` are read: the output layer is solved there alone (the
+            # same networks, to the bit).
+            m = NewRBRegressor(spread=spread, max_neurons=neurons, solve_at=at, **RBF_VARIANTS[variant]).fit(x, y)
             chosen = [tuple(c) for c in m.centres_]
             repeats = [k + 1 - len(set(chosen[: k + 1])) for k in range(m.n_iter_)]
             for k, score in enumerate(m.score_curve_):
