@@ -16,7 +16,7 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "fig_geometry_sweep", "fig_rbf_rounding", "fig_rbf_variants", "mechanism_points", "save_figure"
     ],
     "figures_beyond": [
-        "fig_condition_slices", "fig_error_vs_condition", "fig_learning_curves"
+        "fig_condition_slices", "fig_error_vs_condition", "fig_learning_curves", "fig_search_frontier"
     ],
     "tables": [
         "SYMBOLS", "download_links", "markdown_table", "show_figure", "statistics_beside_printed"

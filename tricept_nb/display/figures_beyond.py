@@ -14,7 +14,7 @@ from matplotlib.ticker import NullFormatter
 from ..validation import ParameterTypeError, check_dataframe
 from .figures import COLUMN_WIDTH, DPI
 
-__all__ = ["fig_condition_slices", "fig_error_vs_condition", "fig_learning_curves"]
+__all__ = ["fig_condition_slices", "fig_error_vs_condition", "fig_learning_curves", "fig_search_frontier"]
 
 _SLICE_KEYS = ("theta", "psi", "c", "kappa", "det")
 
@@ -163,5 +163,46 @@ def fig_learning_curves(tables: dict, thresholds=(0.01, 0.001)) -> Figure:
         ax.tick_params(labelsize="x-small")
         ax.legend(fontsize="x-small")
     axes[0, 0].set_ylabel("largest |error| over the box [mm]", fontsize="small")
+    fig.tight_layout()
+    return fig
+
+
+def fig_search_frontier(configs: pd.DataFrame, quantities, *, factor: float = 2.0, labels=None) -> Figure:
+    """The four ratios ours/printed of the best configurations of the search, one line each, on a
+    log axis, with the band of ``factor`` around 1 shaded.
+
+    Parameters
+    ----------
+    configs : DataFrame
+        Rows of :func:`tricept_nb.studies.search.search_grid` (best first), one column per
+        printed MSE named in ``quantities``.
+    quantities : sequence of str
+        The ratio columns, in the order of the x axis.
+    factor : float
+        The half-width of the shaded band (2: from 1/2 to 2).
+    labels : sequence of str, optional
+        One legend entry per row (by default its rank).
+    """
+    quantities = [str(q) for q in quantities]
+    configs = check_dataframe(configs, "configs", quantities)
+    if not factor > 1:
+        raise ValueError(f"factor={factor!r} must be > 1")
+    labels = [f"#{k + 1}" for k in range(len(configs))] if labels is None else list(labels)
+    if len(labels) != len(configs):
+        raise ValueError(f"labels has {len(labels)} entries for {len(configs)} configurations")
+    ratios = configs[quantities].to_numpy(dtype=float)
+    fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 0.55), dpi=DPI)
+    x = np.arange(len(quantities))
+    ax.axhspan(1 / factor, factor, color="tab:green", alpha=0.15, lw=0, label=f"within a factor {factor:g}")
+    ax.axhline(1.0, color="tab:green", lw=1)
+    for k, (row, label) in enumerate(zip(ratios, labels, strict=True)):
+        ax.plot(x, row, marker="o", lw=2.0 if k == 0 else 0.8, alpha=1.0 if k == 0 else 0.6,
+                color="black" if k == 0 else None, label=label, zorder=3 if k == 0 else 2)
+    ax.set_yscale("log")
+    ax.set_xticks(x, [q.replace(", ", "\n", 1) for q in quantities], fontsize="small")
+    ax.set_ylabel("ours / printed MSE", fontsize="small")
+    ax.grid(True, which="both", axis="y", alpha=0.3)
+    ax.tick_params(axis="y", labelsize="x-small")
+    ax.legend(fontsize="x-small", ncol=2, loc="best")
     fig.tight_layout()
     return fig

@@ -44,11 +44,22 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "learning_speed_verdict", "learning_verdict", "mlp_point", "rbf_curve", "reach_phrase", "reference_rows",
         "smallest_reaching"
     ],
+    "members": [
+        "MEMBERS_CSV", "QUANTITIES", "ROWS", "RUNS_CSV", "SCALINGS", "SEEDS", "STARTS", "TOLERANCE", "check_members",
+        "check_runs", "fit_members", "member_cells", "member_dataset", "member_geometry", "member_runs",
+        "member_verdicts", "quantity_values", "read_members", "read_runs", "reconstruction_set", "run_member",
+        "set_finding", "share_frequencies", "share_verdicts", "unreachable_cells", "verdict_frequencies",
+        "verdict_sentences", "write_members"
+    ],
     "rounding": [
         "N_DRAWS", "N_JOBS", "PAPER_AT", "QUANTILES", "distribution_sentence", "distribution_table",
         "distribution_verdicts", "draws_phrase", "paper_side", "plateau_distribution", "plateau_holds",
         "plateau_sentence", "repeat_pick_sentence", "repeat_pick_summary", "rounding_draw", "rounding_study",
         "row_order", "seed_spread", "side_verdict"
+    ],
+    "search": [
+        "SEED_MODES", "best_configurations", "frontier", "ratio_table", "recompute_configuration", "search_finding",
+        "search_grid", "within_factor"
     ],
     "sensitivity": [
         "angle_dependence", "geometry_findings", "geometry_sweep", "geometry_task", "interpolated_geometries"
