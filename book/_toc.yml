@@ -14,6 +14,7 @@ parts:
       - file: chapters/07_geometry
       - file: chapters/08_baselines
       - file: chapters/09_forward_kinematics
+      - file: chapters/10_what_the_paper_ran
       - file: chapters/11_conditioning
       - file: chapters/12_learning_curves
       - file: chapters/13_compiled_speed

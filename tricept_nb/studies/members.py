@@ -61,6 +61,7 @@ __all__ = [
     "STARTS",
     "SEEDS",
     "TOLERANCE",
+    "MEDIAN_TARGET_MM",
     "SCALINGS",
     "ROWS",
     "QUANTITIES",
@@ -96,6 +97,8 @@ SEEDS = (0, 1, 2, 3, 4)
 #: the printed precision (issue 20: none within 1000); this tolerance is stated, not fitted:
 #: 20 000 precisions is 1 mm on a leg median or c's mean.
 TOLERANCE = 20_000.0
+#: How close issue 20 asks a member to bring the leg medians (unless a bound rules them out) [mm].
+MEDIAN_TARGET_MM = 0.05
 #: trainlm's two damping scalings (:class:`~tricept_nb.nets.mlp.LMRegressor`).
 SCALINGS = ("mean", "sum")
 #: The rows an MSE can be over: the 85 % the networks train on, the 15 % test rows, all rows.
@@ -314,7 +317,6 @@ def run_member(df: pd.DataFrame, network: str, *, normalized: bool, seed: int, o
     network = check_choice(network, "network", ("MLP", "RBF"))
     option = check_choice(option, "option", SCALINGS if network == "MLP" else tuple(RBF_VARIANTS))
     split = make_split(df, normalized=normalized, seed=seed)
-    x_all = np.vstack([split.x_train, split.x_test])
     y_all = np.vstack([split.y_train, split.y_test])
     data = "normalized" if normalized else "real"
     if network == "MLP":
