@@ -61,6 +61,8 @@ def test_bad_inputs_raise_naming_the_value():
         M.quantity_values(_runs({"m0": 1.0}), "m0", "MLP")
     with pytest.raises(ValueError, match="rows='val'"):
         M.quantity_values(_runs({"m0": 1.0}), "m0", "MLP, real", rows="val")
+    with pytest.raises(ValueError, match="rows='validation'"):
+        M.quantity_values(_runs({"m0": 1.0}), "m0", "RBF, real, 14 neurons", rows="validation")
     with pytest.raises(ValueError, match="option='fast'"):
         M.run_member(make_dataset(SMALL), "MLP", normalized=True, seed=0, option="fast")
     with pytest.raises(ValueError, match="is not a file"):
@@ -80,6 +82,10 @@ def test_run_member_recomputes_the_experiments_training_mse():
     n_train, n_test = 4818 - round(0.15 * 4818), round(0.15 * 4818)
     weighted = (n_train * mlp[0]["train MSE"] + n_test * mlp[0]["test MSE"]) / 4818
     assert mlp[0]["all MSE"] == pytest.approx(weighted, rel=1e-12)
+    kept = ref.model.best_epoch_
+    assert mlp[0]["fit MSE"] == pytest.approx(ref.model.loss_curve_[kept], rel=1e-12)
+    assert mlp[0]["validation MSE"] == pytest.approx(ref.model.validation_curve_[kept], rel=1e-12)
+    assert mlp[0]["fit MSE"] != pytest.approx(mlp[0]["train MSE"], rel=1e-9)  # 70 % of the rows, not 85 %
     rbf = M.run_member(df, "RBF", normalized=False, seed=0, option="stable selection")
     assert [r["neurons"] for r in rbf] == [RBF["neurons_at_mse_real"], RBF["max_neurons"]]
     ref = ex.run_rbf(df, normalized=False, seed=0, variant="stable selection")
@@ -87,6 +93,18 @@ def test_run_member_recomputes_the_experiments_training_mse():
     assert rbf[0]["train MSE"] >= rbf[1]["train MSE"]
     share = float(np.mean(np.abs(ref.test_errors) < 1e-2))
     assert rbf[1]["share < 0.01"] == pytest.approx(share)
+    assert np.isnan(rbf[1]["fit MSE"]) and np.isnan(rbf[1]["validation MSE"])
+
+
+def test_newrb_on_all_rows_fits_every_row_in_the_data_sets_order():
+    from tricept_nb.nets.rbf import NewRBRegressor
+
+    df = make_dataset(SMALL)
+    on_all = M.rbf_on_all_rows(df, normalized=False, option="stable selection")
+    x, y = df[["theta_rad", "psi_rad", "c_mm"]].to_numpy(), df[["q1_mm", "q2_mm", "q3_mm"]].to_numpy()
+    model = NewRBRegressor(spread=RBF["spread_real"], max_neurons=RBF["max_neurons"], selection="stable").fit(x, y)
+    assert on_all[RBF["max_neurons"]] == pytest.approx(np.mean((model.predict(x) - y) ** 2), rel=1e-9)
+    assert on_all[RBF["neurons_at_mse_real"]] == pytest.approx(model.loss_curve_[RBF["neurons_at_mse_real"] - 1])
 
 
 def _runs(mse_by_member: dict, *, seeds=(0, 1, 2, 3), spread=1.5) -> pd.DataFrame:
@@ -104,7 +122,9 @@ def _runs(mse_by_member: dict, *, seeds=(0, 1, 2, 3), spread=1.5) -> pd.DataFram
                     for neurons in ((0,) if net == "MLP" else (14, 20)):
                         rows.append({"member": member, "network": net, "data": data, "option": option,
                                      "seed": seed, "neurons": neurons, "train MSE": f * p, "test MSE": 2 * f * p,
-                                     "all MSE": 1.1 * f * p, "share < 1e-05": 1.0, "share < 0.0001": 1.0,
+                                     "all MSE": 1.1 * f * p, "fit MSE": 0.9 * f * p,
+                                     "validation MSE": 1.2 * f * p if net == "MLP" else np.nan,
+                                     "share < 1e-05": 1.0, "share < 0.0001": 1.0,
                                      "share < 0.01": 1.0})
     return pd.DataFrame(rows)
 
@@ -127,6 +147,8 @@ def test_verdicts_over_members_count_how_often_and_say_if_they_depend_on_the_mem
     assert len(M.quantity_values(runs, "low", "MLP, real")) == 8
     np.testing.assert_allclose(M.quantity_values(runs, "low", "MLP, real", rows="test"),
                                2 * M.quantity_values(runs, "low", "MLP, real"))
+    # newrb on every row is one fit, whatever the seed.
+    assert len(M.quantity_values(runs, "low", "RBF, real, 14 neurons", rows="fit")) == 1
 
 
 def test_share_verdicts_follow_the_runs_shares():

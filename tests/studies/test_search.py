@@ -16,7 +16,7 @@ Q = list(M.QUANTITIES)
 
 def _runs(factor, seeds=(0, 1, 2)) -> pd.DataFrame:
     # ``factor(member, net, data, option, seed, neurons)`` × printed for every run; the test rows
-    # at twice the training MSE, all rows at 1.5 times.
+    # at twice the training MSE, all rows at 1.5 times, the toolbox's record at 3, validation at 4.
     rows = []
     for member in ("A", "B"):
         for (net, data), p in PRINTED.items():
@@ -26,7 +26,8 @@ def _runs(factor, seeds=(0, 1, 2)) -> pd.DataFrame:
                         f = factor(member, net, data, option, seed, neurons)
                         rows.append({"member": member, "network": net, "data": data, "option": option,
                                      "seed": seed, "neurons": neurons, "train MSE": f * p, "test MSE": 2 * f * p,
-                                     "all MSE": 1.5 * f * p})
+                                     "all MSE": 1.5 * f * p, "fit MSE": 3 * f * p,
+                                     "validation MSE": 4 * f * p if net == "MLP" else np.nan})
     return pd.DataFrame(rows)
 
 
@@ -46,10 +47,10 @@ def _planted(member, net, data, option, seed, neurons):
 def test_the_grid_is_exhaustive_and_the_best_ratios_recompute_from_the_runs():
     runs = _runs(_planted)
     grid = S.search_grid(runs)
-    assert len(grid) == 2 * len(M.SCALINGS) * len(ex.RBF_VARIANTS) * len(M.ROWS) * 3
+    n_mlp, n_rbf = len(M.SCALINGS) * len(M.ROWS["MLP"]), len(ex.RBF_VARIANTS) * len(M.ROWS["RBF"])
+    assert len(grid) == 2 * 3 * n_mlp * n_rbf
     best = S.best_configurations(grid, 1).iloc[0]
-    assert (best["member"], best["scaling"], best["variant"], best["rows"], best["seed"]) == \
-        ("B", "sum", "stable selection", "train", "1")
+    assert tuple(best[list(S.CONFIG)]) == ("B", "sum", "stable selection", "train", "train", "1")
     # Independently: each ratio is the run's MSE over the printed one.
     for q, (net, data, neurons, printed) in M.QUANTITIES.items():
         sel = runs[(runs.member == "B") & (runs.network == net) & (runs.data == data) & (runs.seed == 1)
@@ -58,8 +59,10 @@ def test_the_grid_is_exhaustive_and_the_best_ratios_recompute_from_the_runs():
         assert best[q] == pytest.approx(float(sel["train MSE"].iloc[0]) / printed)
     assert best["worst |log2|"] == pytest.approx(np.log2(1 / 0.6))
     assert best["worst ratio"] == pytest.approx(0.6)
-    assert len(S.within_factor(grid, 2.0)) == 1
-    assert "1 give all four printed MSEs within a factor 2" in S.search_finding(grid)
+    # Within 2×: the RBF over its training rows (0.6 … 1.5) and over all rows (1.5 × 1.2 = 1.8).
+    hits = S.within_factor(grid, 2.0)
+    assert sorted(hits["RBF rows"]) == ["all", "train"] and set(hits["MLP rows"]) == {"train"}
+    assert "2 give all four printed MSEs within a factor 2" in S.search_finding(grid)
 
 
 def test_no_configuration_within_the_factor_is_said_so_with_the_closest():
@@ -67,8 +70,10 @@ def test_no_configuration_within_the_factor_is_said_so_with_the_closest():
     assert S.within_factor(grid, 2.0).empty
     text = S.search_finding(grid)
     assert "none gives all four printed MSEs within a factor 2" in text and "factor 10 at worst" in text
-    # The test rows double every MSE: 20×, the worst.
-    assert grid.loc[grid.rows == "test", "worst ratio"].eq(20.0).all()
+    # The test rows double every MSE: 20×, the worst; the validation rows (MLP) 40×.
+    both = (grid["MLP rows"] == "test") & (grid["RBF rows"] == "test")
+    assert grid.loc[both, "worst ratio"].eq(20.0).all()
+    assert grid.loc[grid["MLP rows"] == "validation", "worst ratio"].ge(40.0).all()
 
 
 def test_per_run_seeds_pick_the_best_seed_of_each_mse():
@@ -82,7 +87,7 @@ def test_per_run_seeds_pick_the_best_seed_of_each_mse():
     assert S.within_factor(shared).empty
     best = S.best_configurations(per_run, 1).iloc[0]
     assert best["seed"] == "0 / 1 / 2 / 0" and best["worst |log2|"] == pytest.approx(np.log2(1.1))
-    assert len(per_run) == 2 * len(M.SCALINGS) * len(ex.RBF_VARIANTS) * len(M.ROWS)
+    assert len(per_run) == 2 * len(M.SCALINGS) * len(M.ROWS["MLP"]) * len(ex.RBF_VARIANTS) * len(M.ROWS["RBF"])
 
 
 def test_the_frontier_drops_dominated_configurations():
@@ -107,12 +112,13 @@ def test_bad_inputs_raise_naming_the_value():
     members = pd.DataFrame([{"member": "A", "solution": "s", "start": 0, "a": 0.4057, "b": 345.3793, "d": 0.2669,
                              "loss": 1.0, "counts": " ".join(map(str, tr.chapters_stroke_counts())),
                              "bound q1": np.nan, "bound q2": np.nan, "bound q3": np.nan}])
-    with pytest.raises(ValueError, match="rows='val'"):
-        S.recompute_configuration(members, {"member": "A", "scaling": "mean", "variant": "toolbox", "rows": "val",
-                                            "seed": 0})
+    config = {"member": "A", "scaling": "mean", "variant": "toolbox", "MLP rows": "train", "RBF rows": "train"}
+    with pytest.raises(ValueError, match="RBF rows='validation'"):
+        S.recompute_configuration(members, {**config, "RBF rows": "validation", "seed": 0})
     with pytest.raises(ValueError, match="seed='1 / 2'"):
-        S.recompute_configuration(members, {"member": "A", "scaling": "mean", "variant": "toolbox",
-                                            "rows": "train", "seed": "1 / 2"})
+        S.recompute_configuration(members, {**config, "seed": "1 / 2"})
+    with pytest.raises(ValueError, match="lacks"):
+        S.recompute_configuration(members, {"member": "A", "seed": 0})
 
 
 def test_recompute_configuration_trains_the_four_networks_again():
@@ -120,10 +126,14 @@ def test_recompute_configuration_trains_the_four_networks_again():
     members = pd.DataFrame([{"member": "A", "solution": "s", "start": 0, "a": g.a, "b": g.b, "d": g.d, "loss": 1.0,
                              "counts": " ".join(map(str, tr.chapters_stroke_counts())),
                              "bound q1": np.nan, "bound q2": np.nan, "bound q3": np.nan}])
-    config = {"member": "A", "scaling": "mean", "variant": "stable selection", "rows": "test", "seed": "0 / 1 / 0 / 1"}
+    config = {"member": "A", "scaling": "mean", "variant": "stable selection", "MLP rows": "test",
+              "RBF rows": "test", "seed": "0 / 1 / 0 / 1"}
     ratios = S.recompute_configuration(members, config)
     df = M.member_dataset(members, "A")
     mlp_real = ex.run_mlp(df, normalized=False, seed=1)
     assert ratios["MLP, real"] == pytest.approx(mlp_real.test_mse / MLP["mse_real"], rel=1e-12)
     rbf_norm = ex.run_rbf(df, normalized=True, seed=0, variant="stable selection")
     assert ratios[Q[2]] == pytest.approx(rbf_norm.test_mse / RBF["mse_normalized"], rel=1e-12)
+    on_all = S.recompute_configuration(members, {**config, "RBF rows": "fit"})
+    assert on_all[Q[3]] == pytest.approx(
+        M.rbf_on_all_rows(df, normalized=False, option="stable selection")[14] / RBF["mse_real"], rel=1e-12)

@@ -47,9 +47,9 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     "members": [
         "MEDIAN_TARGET_MM", "MEMBERS_CSV", "QUANTITIES", "ROWS", "RUNS_CSV", "SCALINGS", "SEEDS", "STARTS",
         "TOLERANCE", "check_members", "check_runs", "fit_members", "member_cells", "member_dataset",
-        "member_geometry", "member_runs", "member_verdicts", "quantity_values", "read_members", "read_runs",
-        "reconstruction_set", "run_member", "set_finding", "share_frequencies", "share_verdicts", "unreachable_cells",
-        "verdict_frequencies", "verdict_sentences", "write_members"
+        "member_geometry", "member_runs", "member_verdicts", "quantity_values", "rbf_on_all_rows", "read_members",
+        "read_runs", "reconstruction_set", "run_member", "set_finding", "share_frequencies", "share_verdicts",
+        "unreachable_cells", "verdict_frequencies", "verdict_sentences", "write_members"
     ],
     "rounding": [
         "N_DRAWS", "N_JOBS", "PAPER_AT", "QUANTILES", "distribution_sentence", "distribution_table",
@@ -58,8 +58,8 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "row_order", "seed_spread", "side_verdict"
     ],
     "search": [
-        "SEED_MODES", "best_configurations", "frontier", "ratio_table", "recompute_configuration", "search_finding",
-        "search_grid", "within_factor"
+        "CONFIG", "SEED_MODES", "best_configurations", "frontier", "ratio_table", "recompute_configuration",
+        "search_finding", "search_grid", "within_factor"
     ],
     "sensitivity": [
         "angle_dependence", "geometry_findings", "geometry_sweep", "geometry_task", "interpolated_geometries"

@@ -77,6 +77,7 @@ __all__ = [
     "unreachable_cells",
     "set_finding",
     "run_member",
+    "rbf_on_all_rows",
     "member_runs",
     "write_members",
     "read_runs",
@@ -101,8 +102,13 @@ TOLERANCE = 20_000.0
 MEDIAN_TARGET_MM = 0.05
 #: trainlm's two damping scalings (:class:`~tricept_nb.nets.mlp.LMRegressor`).
 SCALINGS = ("mean", "sum")
-#: The rows an MSE can be over: the 85 % the networks train on, the 15 % test rows, all rows.
-ROWS = ("train", "test", "all")
+#: The rows an MSE can be over, per network. ``"train"``: the 85 % the networks are given (the
+#: project's training MSE); ``"test"``: the 15 % test rows; ``"all"``: every row, of the same fitted
+#: model; ``"fit"``: the MSE the toolbox itself records — trainlm's on the rows it trains on (70 %,
+#: the 85 % less its validation share) at the kept epoch, newrb's on every row, fitted to every row
+#: (newrb takes the whole data, it divides nothing); ``"validation"`` (the MLP only): trainlm's
+#: best validation MSE, the number MATLAB's ``plotperform`` puts in its title.
+ROWS = {"MLP": ("train", "test", "all", "fit", "validation"), "RBF": ("train", "test", "all", "fit")}
 #: The four MSEs the paper prints: (network, data, neurons or None, printed value).
 QUANTITIES = {
     "MLP, normalized": ("MLP", "normalized", None, MLP["mse_normalized"]),
@@ -115,7 +121,8 @@ MEMBERS_CSV = ROOT / "data" / "members.csv"
 RUNS_CSV = ROOT / "data" / "member_runs.csv"
 
 _MEMBER_COLUMNS = ("member", "solution", "start", "a", "b", "d", "loss", "counts")
-_RUN_COLUMNS = ("member", "network", "data", "option", "seed", "neurons", "train MSE", "test MSE", "all MSE")
+_RUN_COLUMNS = ("member", "network", "data", "option", "seed", "neurons", "train MSE", "test MSE", "all MSE",
+                "fit MSE", "validation MSE")
 _THRESHOLDS = sorted({c[2] for c in SECTION_4_4_CLAIMS})
 
 
@@ -312,17 +319,22 @@ def run_member(df: pd.DataFrame, network: str, *, normalized: bool, seed: int, o
     -------
     list of dict
         One row of :func:`member_runs` (without ``member``): one for the MLP (``neurons`` 0), one per
-        printed neuron count (14 and 20) for the RBF.
+        printed neuron count (14 and 20) for the RBF. The RBF's ``fit MSE`` is NaN here: it comes
+        from newrb fitted to every row (:func:`rbf_on_all_rows`), which no seed changes.
     """
     network = check_choice(network, "network", ("MLP", "RBF"))
     option = check_choice(option, "option", SCALINGS if network == "MLP" else tuple(RBF_VARIANTS))
     split = make_split(df, normalized=normalized, seed=seed)
+    recorded = {}
     y_all = np.vstack([split.y_train, split.y_test])
     data = "normalized" if normalized else "real"
     if network == "MLP":
         model = LMRegressor(hidden_layer_size=MLP["hidden_neurons"], max_epochs=MLP["epochs"], random_state=seed,
                             jacobian_scaling=option).fit(split.x_train, split.y_train)
         staged = {0: (model.predict(split.x_train), model.predict(split.x_test))}
+        kept = model.best_epoch_
+        recorded[0] = (float(model.loss_curve_[kept]),
+                       float(model.validation_curve_[kept]) if len(model.validation_curve_) else float("nan"))
     else:
         spread = RBF["spread_normalized"] if normalized else RBF["spread_real"]
         model = NewRBRegressor(spread=spread, max_neurons=RBF["max_neurons"], **RBF_VARIANTS[option])
@@ -337,8 +349,33 @@ def run_member(df: pd.DataFrame, network: str, *, normalized: bool, seed: int, o
         rows.append({"network": network, "data": data, "option": option, "seed": int(seed), "neurons": neurons,
                      "train MSE": _mse(split.y_train, p_train), "test MSE": _mse(split.y_test, p_test),
                      "all MSE": _mse(y_all, np.vstack([p_train, p_test])),
+                     "fit MSE": recorded.get(neurons, (float("nan"),))[0],
+                     "validation MSE": recorded.get(neurons, (float("nan"), float("nan")))[1],
                      **{_share_column(t): float(np.mean(errors < t)) for t in _THRESHOLDS}})
     return rows
+
+
+def rbf_on_all_rows(df: pd.DataFrame, *, normalized: bool, option: str) -> dict[int, float]:
+    """newrb fitted to every row of ``df``, in the data set's order (as ``newrb(P, T, …)`` takes
+    the whole data): its training MSE at the printed neuron counts, ``{14: …, 20: …}``.
+
+    Normalized data are mapped to [0, 1] over the whole data set, as
+    :func:`~tricept_nb.studies.experiments.make_split` maps them.
+    """
+    from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS
+    from ..paper.trajectory import minmax_scaler
+
+    df = check_dataframe(df, "df", (*INPUT_COLUMNS, *TARGET_COLUMNS))
+    normalized = check_bool(normalized, "normalized")
+    option = check_choice(option, "option", tuple(RBF_VARIANTS))
+    x = df[list(INPUT_COLUMNS)].to_numpy()
+    y = df[list(TARGET_COLUMNS)].to_numpy()
+    if normalized:
+        x, y = minmax_scaler(x).transform(x), minmax_scaler(y).transform(y)
+    spread = RBF["spread_normalized"] if normalized else RBF["spread_real"]
+    model = NewRBRegressor(spread=spread, max_neurons=RBF["max_neurons"], **RBF_VARIANTS[option]).fit(x, y)
+    curve = model.loss_curve_
+    return {n: float(curve[min(n, len(curve)) - 1]) for n in (RBF["neurons_at_mse_real"], RBF["max_neurons"])}
 
 
 def member_runs(members: pd.DataFrame, seeds=SEEDS, *, progress: bool = False) -> pd.DataFrame:
@@ -348,8 +385,9 @@ def member_runs(members: pd.DataFrame, seeds=SEEDS, *, progress: bool = False) -
     -------
     DataFrame
         One row a run (and, for the RBF, a printed neuron count): ``member, network, data,
-        option, seed, neurons`` (0 for the MLP), ``train MSE, test MSE, all MSE`` (normalized² or
-        mm²) and ``share < t`` of the test errors for each level t of Section 4.4.
+        option, seed, neurons`` (0 for the MLP), the MSE over each set of rows of :data:`ROWS`
+        (``train MSE`` … ``validation MSE``, normalized² or mm²; NaN where a network has no such
+        rows) and ``share < t`` of the test errors for each level t of Section 4.4.
     """
     from threadpoolctl import threadpool_limits
 
@@ -365,25 +403,33 @@ def member_runs(members: pd.DataFrame, seeds=SEEDS, *, progress: bool = False) -
 
         iterator = tqdm(jobs, desc="member runs", leave=False)
     data_sets: dict = {}
+    on_all: dict = {}
     rows = []
     with threadpool_limits(1):
         for m, net, option, normalized, seed in iterator:
             if m not in data_sets:
                 data_sets[m] = member_dataset(members, m)
+            if net == "RBF" and (m, option, normalized) not in on_all:
+                on_all[m, option, normalized] = rbf_on_all_rows(data_sets[m], normalized=normalized, option=option)
             for r in run_member(data_sets[m], net, normalized=normalized, seed=seed, option=option):
+                if net == "RBF":
+                    r["fit MSE"] = on_all[m, option, normalized][r["neurons"]]
                 rows.append({"member": m, **r})
     return pd.DataFrame(rows)
 
 
 def write_members(members_path=None, runs_path=None, *, starts: int = STARTS, seeds=SEEDS,
-                  progress: bool = True) -> tuple[Path, Path]:
+                  refit: bool = True, progress: bool = True) -> tuple[Path, Path]:
     """Fit the members and run the experiments on each; write both as CSV (full precision).
 
-    The command that regenerates the committed files: ``python -m tricept_nb.studies.members``.
+    The command that regenerates the committed files: ``python -m tricept_nb.studies.members``
+    (``--runs-only`` keeps the members of ``members_path`` and reruns only the networks:
+    ``refit=False``).
     """
     members_path = MEMBERS_CSV if members_path is None else check_path(members_path, "members_path")
     runs_path = RUNS_CSV if runs_path is None else check_path(runs_path, "runs_path")
-    members = fit_members(starts=starts, progress=progress)
+    refit = check_bool(refit, "refit")
+    members = fit_members(starts=starts, progress=progress) if refit else read_members(members_path)
     runs = member_runs(members, seeds, progress=progress)
     for path, frame in ((members_path, members), (runs_path, runs)):
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -404,8 +450,8 @@ def check_runs(runs) -> pd.DataFrame:
     return check_dataframe(runs, "runs", _RUN_COLUMNS, max_rows=10**7)
 
 
-def _check_rows(rows) -> str:
-    return check_choice(rows, "rows", ROWS)
+def _check_rows(rows, network: str = "RBF") -> str:
+    return check_choice(rows, "rows", ROWS[network])
 
 
 def quantity_values(runs: pd.DataFrame, member: str, quantity: str, *, rows: str = "train") -> np.ndarray:
@@ -414,11 +460,13 @@ def quantity_values(runs: pd.DataFrame, member: str, quantity: str, *, rows: str
     over seeds, its MSE over ``rows``."""
     runs = check_runs(runs)
     quantity = check_choice(quantity, "quantity", tuple(QUANTITIES))
-    rows = _check_rows(rows)
     net, data, neurons, _ = QUANTITIES[quantity]
+    rows = _check_rows(rows, net)
     sub = runs[(runs["member"] == member) & (runs["network"] == net) & (runs["data"] == data)]
     sub = sub[sub["neurons"] == neurons] if net == "RBF" else sub
     sub = sub[sub["option"] == "toolbox"] if net == "RBF" else sub
+    if rows == "fit" and net == "RBF":
+        sub = sub.drop_duplicates("option")  # newrb on every row: one fit, whatever the seed
     if sub.empty:
         raise ValueError(f"member={member!r} has no runs of {quantity!r}")
     return sub.sort_values(["option", "seed"])[f"{rows} MSE"].to_numpy(dtype=float)
@@ -533,5 +581,7 @@ def share_frequencies(shares: pd.DataFrame) -> pd.DataFrame:
 
 
 if __name__ == "__main__":
-    for written in write_members():
+    import sys
+
+    for written in write_members(refit="--runs-only" not in sys.argv[1:]):
         print(written.relative_to(ROOT))
