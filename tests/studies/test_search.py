@@ -137,3 +137,17 @@ def test_recompute_configuration_trains_the_four_networks_again():
     on_all = S.recompute_configuration(members, {**config, "RBF rows": "fit"})
     assert on_all[Q[3]] == pytest.approx(
         M.rbf_on_all_rows(df, normalized=False, option="stable selection")[14] / RBF["mse_real"], rel=1e-12)
+
+
+def test_the_frontier_figure_draws_one_line_per_configuration():
+    from tricept_nb.display.figures_beyond import fig_search_frontier
+
+    front = S.frontier(S.search_grid(_runs(_planted))).head(3)
+    fig = fig_search_frontier(front, Q)
+    ax = fig.axes[0]
+    assert len(ax.get_lines()) == 1 + 3  # the line at 1, then one per configuration
+    np.testing.assert_allclose(ax.get_lines()[1].get_ydata(), front.iloc[0][Q].to_numpy(dtype=float))
+    with pytest.raises(ValueError, match="labels has 1 entries for 3"):
+        fig_search_frontier(front, Q, labels=["one"])
+    with pytest.raises(ValueError, match="factor=1"):
+        fig_search_frontier(front, Q, factor=1)

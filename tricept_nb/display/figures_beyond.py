@@ -191,7 +191,8 @@ def fig_search_frontier(configs: pd.DataFrame, quantities, *, factor: float = 2.
     if len(labels) != len(configs):
         raise ValueError(f"labels has {len(labels)} entries for {len(configs)} configurations")
     ratios = configs[quantities].to_numpy(dtype=float)
-    fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 0.55), dpi=DPI)
+    fig, ax = plt.subplots(figsize=(COLUMN_WIDTH, COLUMN_WIDTH * 0.5 + 0.16 * (len(configs) + 1)), dpi=DPI,
+                           layout="constrained")
     x = np.arange(len(quantities))
     ax.axhspan(1 / factor, factor, color="tab:green", alpha=0.15, lw=0, label=f"within a factor {factor:g}")
     ax.axhline(1.0, color="tab:green", lw=1)
@@ -199,10 +200,10 @@ def fig_search_frontier(configs: pd.DataFrame, quantities, *, factor: float = 2.
         ax.plot(x, row, marker="o", lw=2.0 if k == 0 else 0.8, alpha=1.0 if k == 0 else 0.6,
                 color="black" if k == 0 else None, label=label, zorder=3 if k == 0 else 2)
     ax.set_yscale("log")
-    ax.set_xticks(x, [q.replace(", ", "\n", 1) for q in quantities], fontsize="small")
+    ax.set_xticks(x, [q.replace(", ", "\n") for q in quantities], fontsize="small")
     ax.set_ylabel("ours / printed MSE", fontsize="small")
     ax.grid(True, which="both", axis="y", alpha=0.3)
     ax.tick_params(axis="y", labelsize="x-small")
-    ax.legend(fontsize="x-small", ncol=2, loc="best")
-    fig.tight_layout()
+    # Below the axes: the labels name whole configurations and would cover the lines.
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=1, fontsize="x-small", frameon=False)
     return fig
