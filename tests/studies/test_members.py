@@ -155,8 +155,16 @@ def test_share_verdicts_follow_the_runs_shares():
     runs = _runs({"a": 1.0, "b": 1.0})
     runs.loc[(runs.member == "b") & (runs.network == "RBF"), "share < 0.01"] = 0.5
     shares = M.share_verdicts(runs, ["a", "b"])
-    rbf_real = shares[(shares.network == "RBF") & (shares.data == "real")].set_index("member")
+    rbf_real = shares[(shares.network == "RBF") & (shares.data == "real") & (shares.claim != M.PLATEAU_CLAIM)
+                      ].set_index("member")
     assert rbf_real.loc["a", "verdict"] == "reproduced" and rbf_real.loc["b", "verdict"] == "differs"
     freq = M.share_frequencies(shares)
     row = freq[(freq.network == "RBF") & (freq.data == "real")].iloc[0]
     assert row["depends on the reconstruction"] and row["runs holding"] == "4 of 8"
+    # The plateau: flat where MSE(20) is within 10 % of MSE(14).
+    plateau = shares[shares.claim == M.PLATEAU_CLAIM].set_index("member")
+    assert plateau["holds in"].tolist() == [4, 4] and set(plateau["verdict"]) == {"reproduced"}
+    at20 = (runs.network == "RBF") & (runs.neurons == 20) & (runs.data == "real") & (runs.member == "b")
+    runs.loc[at20, "train MSE"] *= 0.5
+    plateau = M.share_verdicts(runs, ["a", "b"]).query("claim == @M.PLATEAU_CLAIM").set_index("member")
+    assert plateau.loc["b", "holds in"] == 0 and plateau.loc["b", "verdict"] == "differs"

@@ -55,7 +55,7 @@ from ..validation import (
     check_real,
 )
 from . import joint
-from .experiments import RBF_VARIANTS, SECTION_4_4_CLAIMS, make_split
+from .experiments import FLAT_SHARE, RBF_VARIANTS, SECTION_4_4_CLAIMS, make_split
 
 __all__ = [
     "STARTS",
@@ -86,6 +86,7 @@ __all__ = [
     "member_verdicts",
     "verdict_frequencies",
     "verdict_sentences",
+    "PLATEAU_CLAIM",
     "share_verdicts",
     "share_frequencies",
 ]
@@ -546,10 +547,18 @@ def verdict_sentences(frequencies: pd.DataFrame) -> list[str]:
     return out
 
 
+#: Section 4.3's plateau as a claim of :func:`share_verdicts`.
+PLATEAU_CLAIM = (f"no change after {RBF['neurons_at_mse_real']} neurons (Section 4.3): MSE({RBF['max_neurons']}) "
+                 f"within {FLAT_SHARE:.0%} of MSE({RBF['neurons_at_mse_real']})")
+
+
 def share_verdicts(runs: pd.DataFrame, members) -> pd.DataFrame:
     """Per member and Section 4.4 claim: in how many runs it holds (the MLP over both scalings ×
     seeds, the RBF as the toolbox runs it at 20 neurons), and the verdict by the report's rule
-    (a share of runs, :func:`~tricept_nb.paper.verdicts.judge`)."""
+    (a share of runs, :func:`~tricept_nb.paper.verdicts.judge`); and Section 4.3's plateau
+    (:data:`PLATEAU_CLAIM`: the training MSE of the toolbox runs on real data at 20 neurons less
+    than :data:`~tricept_nb.studies.experiments.FLAT_SHARE` below its value at 14, as chapter 4
+    counts a flat run)."""
     runs = check_runs(runs)
     members = _check_labels(members)
     out = []
@@ -563,6 +572,13 @@ def share_verdicts(runs: pd.DataFrame, members) -> pd.DataFrame:
             flags = [bool(holds(float(s))) for s in sub[_share_column(threshold)]]
             out.append({"member": member, "network": net, "data": data, "claim": claim, "holds in": int(sum(flags)),
                         "runs": len(flags), "verdict": judge({"kind": "share", "holds": flags})})
+        sub = runs[(runs["member"] == member) & (runs["network"] == "RBF") & (runs["data"] == "real")
+                   & (runs["option"] == "toolbox")]
+        wide = sub.pivot_table(index="seed", columns="neurons", values="train MSE", aggfunc="first")
+        ratio = (wide[RBF["max_neurons"]] / wide[RBF["neurons_at_mse_real"]]).to_numpy()
+        flags = [bool(r > 1 - FLAT_SHARE) for r in ratio]
+        out.append({"member": member, "network": "RBF", "data": "real", "claim": PLATEAU_CLAIM,
+                    "holds in": int(sum(flags)), "runs": len(flags), "verdict": judge({"kind": "share", "holds": flags})})
     return pd.DataFrame(out)
 
 
