@@ -40,7 +40,7 @@ from ..nets.rbf import NewRBRegressor
 from ..paper.data import make_dataset
 from ..paper.printed import MLP, RBF
 from ..paper.reconstruction import median_bound, printed_medians
-from ..paper.trajectory import stroke_trajectory
+from ..paper.trajectory import chapters_stroke_counts, stroke_trajectory
 from ..paper.verdicts import BAND, band_side, judge, side_phrase
 from ..pipeline.paths import ROOT
 from ..robot.geometry import TriceptGeometry
@@ -67,6 +67,7 @@ __all__ = [
     "QUANTITIES",
     "MEMBERS_CSV",
     "RUNS_CSV",
+    "CHAPTERS_MEMBER",
     "fit_members",
     "read_members",
     "check_members",
@@ -131,10 +132,17 @@ def _share_column(threshold: float) -> str:
     return f"share < {threshold:g}"
 
 
+#: The label of the chapters' own reconstruction among the members.
+CHAPTERS_MEMBER = "chapters' data set"
+
+
 def fit_members(*, starts: int = STARTS, candidates: int = 8, max_steps: int = 20, passive_leg: str = "fixed",
-                progress: bool = False) -> pd.DataFrame:
+                chapters: bool = True, progress: bool = False) -> pd.DataFrame:
     """The members: :func:`~tricept_nb.studies.joint.joint_study` from every geometry solution,
-    ``starts`` starts each, with each member's own median bound.
+    ``starts`` starts each, with each member's own median bound; and, with ``chapters``, the
+    chapters' own reconstruction (the ``paper_fit`` geometry and
+    :func:`~tricept_nb.paper.trajectory.chapters_stroke_counts`, not fitted: ``loss`` NaN) as
+    :data:`CHAPTERS_MEMBER`.
 
     Returns
     -------
@@ -145,6 +153,7 @@ def fit_members(*, starts: int = STARTS, candidates: int = 8, max_steps: int = 2
         proven).
     """
     starts = check_count(starts, "starts", maximum=100)
+    chapters = check_bool(chapters, "chapters")
     progress = check_bool(progress, "progress")
     study = joint.joint_study(seeds=starts, candidates=candidates, max_steps=max_steps, passive_leg=passive_leg,
                               progress=progress)
@@ -155,6 +164,12 @@ def fit_members(*, starts: int = STARTS, candidates: int = 8, max_steps: int = 2
         rows.append({"member": f"{r.solution} #{r.seed}", "solution": r.solution, "start": int(r.seed),
                      "a": float(r.a), "b": float(r.b), "d": float(r.d), "loss": float(r.loss),
                      "counts": " ".join(str(int(c)) for c in r.counts),
+                     **{f"bound {leg}": float(bound[leg]) for leg in ("q1", "q2", "q3")}})
+    if chapters:
+        g = TriceptGeometry.paper_fit()
+        bound = median_bound(g, passive_leg=passive_leg).set_index("leg")["bound [mm]"]
+        rows.append({"member": CHAPTERS_MEMBER, "solution": "chapters", "start": 0, "a": g.a, "b": g.b, "d": g.d,
+                     "loss": float("nan"), "counts": " ".join(str(int(c)) for c in chapters_stroke_counts()),
                      **{f"bound {leg}": float(bound[leg]) for leg in ("q1", "q2", "q3")}})
     return pd.DataFrame(rows)
 
