@@ -301,7 +301,7 @@ def set_finding(summary: pd.DataFrame, tolerance: float = TOLERANCE) -> str:
     n_in = int(summary["in set"].sum())
     best = summary.loc[summary["worst |z|"].idxmin()]
     proven = summary[summary["unreachable"] > 0]
-    text = (f"{n_in if n_in else 'No'} of {len(summary)} fitted members bring every cell they can reach within "
+    text = (f"{n_in if n_in else 'No'} of {len(summary)} members bring every cell they can reach within "
             f"{tolerance:,.0f} printed precisions. The closest, {best['member']}, misses by {best['worst |z|']:,.0f} "
             f"precisions at worst ({best['worst cell']}).")
     if len(proven):
