@@ -151,3 +151,5 @@ def test_the_frontier_figure_draws_one_line_per_configuration():
         fig_search_frontier(front, Q, labels=["one"])
     with pytest.raises(ValueError, match="factor=1"):
         fig_search_frontier(front, Q, factor=1)
+    with pytest.raises(TypeError, match="quantities='MLP'"):
+        fig_search_frontier(front, "MLP")

@@ -183,7 +183,9 @@ def fig_search_frontier(configs: pd.DataFrame, quantities, *, factor: float = 2.
     labels : sequence of str, optional
         One legend entry per row (by default its rank).
     """
-    quantities = [str(q) for q in quantities]
+    if isinstance(quantities, str) or not isinstance(quantities, (list, tuple)) or not quantities \
+            or not all(isinstance(q, str) for q in quantities):
+        raise ParameterTypeError(f"quantities={quantities!r:.80} must be a non-empty list of column names")
     configs = check_dataframe(configs, "configs", quantities)
     if not factor > 1:
         raise ValueError(f"factor={factor!r} must be > 1")
