@@ -53,9 +53,9 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     ],
     "rounding": [
         "N_DRAWS", "N_JOBS", "PAPER_AT", "QUANTILES", "distribution_sentence", "distribution_table",
-        "distribution_verdicts", "draws_phrase", "paper_side", "plateau_distribution", "plateau_holds",
-        "plateau_sentence", "repeat_pick_sentence", "repeat_pick_summary", "rounding_draw", "rounding_study",
-        "row_order", "seed_spread", "side_verdict"
+        "distribution_verdicts", "draws_phrase", "paper_side", "plateau_distribution", "plateau_flags",
+        "plateau_holds", "plateau_sentence", "repeat_pick_sentence", "repeat_pick_summary", "rounding_draw",
+        "rounding_study", "row_order", "seed_spread", "side_verdict"
     ],
     "search": [
         "CONFIG", "SEED_MODES", "best_configurations", "frontier", "ratio_table", "recompute_configuration",

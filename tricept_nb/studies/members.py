@@ -56,6 +56,7 @@ from ..validation import (
 )
 from . import joint
 from .experiments import FLAT_SHARE, RBF_VARIANTS, SECTION_4_4_CLAIMS, make_split
+from .rounding import plateau_flags
 
 __all__ = [
     "STARTS",
@@ -572,8 +573,8 @@ def share_verdicts(runs: pd.DataFrame, members) -> pd.DataFrame:
     seeds, the RBF as the toolbox runs it at 20 neurons), and the verdict by the report's rule
     (a share of runs, :func:`~tricept_nb.paper.verdicts.judge`); and Section 4.3's plateau
     (:data:`PLATEAU_CLAIM`: the training MSE of the toolbox runs on real data at 20 neurons less
-    than :data:`~tricept_nb.studies.experiments.FLAT_SHARE` below its value at 14, as chapter 4
-    counts a flat run)."""
+    than :data:`~tricept_nb.studies.experiments.FLAT_SHARE` below its value at 14, by
+    :func:`~tricept_nb.studies.rounding.plateau_flags`, the rule chapter 4 counts a flat run by)."""
     runs = check_runs(runs)
     members = _check_labels(members)
     out = []
@@ -587,11 +588,8 @@ def share_verdicts(runs: pd.DataFrame, members) -> pd.DataFrame:
             flags = [bool(holds(float(s))) for s in sub[_share_column(threshold)]]
             out.append({"member": member, "network": net, "data": data, "claim": claim, "holds in": int(sum(flags)),
                         "runs": len(flags), "verdict": judge({"kind": "share", "holds": flags})})
-        sub = runs[(runs["member"] == member) & (runs["network"] == "RBF") & (runs["data"] == "real")
-                   & (runs["option"] == "toolbox")]
-        wide = sub.pivot_table(index="seed", columns="neurons", values="train MSE", aggfunc="first")
-        ratio = (wide[RBF["max_neurons"]] / wide[RBF["neurons_at_mse_real"]]).to_numpy()
-        flags = [bool(r > 1 - FLAT_SHARE) for r in ratio]
+        sub = runs[(runs["member"] == member) & (runs["network"] == "RBF")]
+        flags = plateau_flags(sub.rename(columns={"option": "variant"}).assign(draw=0), "real", "toolbox")
         out.append({"member": member, "network": "RBF", "data": "real", "claim": PLATEAU_CLAIM,
                     "holds in": int(sum(flags)), "runs": len(flags), "verdict": judge({"kind": "share", "holds": flags})})
     return pd.DataFrame(out)
