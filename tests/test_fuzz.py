@@ -780,6 +780,7 @@ FROM_RESULTS = {
     "text": {"word_list"},
     "reconstruction": {"median_bound_finding"},
     "report": {"equation_rows", "table_rows", "network_ranges", "toolbox_repeats", "rbf_rows", "beyond_rows",
+               "reconstruction_frequencies",
                "report_rows", "headline_table"},
     "experiments": {"fraction_holds", "scaling_table"},
     "scaled": {"free_variables", "rbf_rounding_bound"},

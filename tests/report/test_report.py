@@ -1,3 +1,4 @@
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -173,3 +174,31 @@ def test_the_headline_table_is_the_reports_rows():
     with pytest.raises(ValueError, match="no row for the headline claim"):
         report.headline_table(rows[1:])
     assert "Which MSE: the training MSE for both networks" in report.rule_markdown()
+
+
+def test_the_network_verdicts_over_the_reconstructions_count_the_set():
+    # The report's words over chapter 10's reconstruction set: for each printed MSE, the members
+    # on each side of their own 5–95 % band, counted here from the runs on file.
+    from tricept_nb.report import reproduction as report
+    from tricept_nb.studies import members as M
+
+    cells = M.member_cells(M.read_members())
+    runs = M.read_runs()
+    freq = report.reconstruction_frequencies({"member_cells": cells, "member_runs": runs})
+    summary = M.reconstruction_set(cells, M.TOLERANCE)
+    in_set = summary.loc[summary["in set"], "member"].tolist()
+    assert set(freq) == set(M.QUANTITIES) and in_set
+    for quantity, (_, _, _, printed) in M.QUANTITIES.items():
+        below = above = 0
+        for member in in_set:
+            values = M.quantity_values(runs, member, quantity)
+            below += bool(printed < np.quantile(values, 0.05))
+            above += bool(printed > np.quantile(values, 0.95))
+        r = freq[quantity]
+        assert r["members"] == len(in_set)
+        assert r["paper below"] + r["paper inside or at the edge of"] + r["paper above"] == len(in_set)
+        # Beyond the band, unless the two halves of the runs disagree (then "at the edge").
+        assert r["paper below"] <= below and r["paper above"] <= above
+        long, short = report._over_members(freq, quantity)
+        dep = "depends on the reconstruction" if r["depends on the reconstruction"] else "does not depend"
+        assert dep in long and dep in short and f"{len(in_set)} reconstructions" in short

@@ -39,7 +39,7 @@ from ..pipeline.timing import best_time
 from ..robot import symbolic
 from ..robot.geometry import TriceptGeometry
 from ..studies import experiments as ex
-from ..studies import rounding
+from ..studies import members, rounding
 from ..studies.forward import MACHINING_ACCURACY_MM
 from ..studies.learning import reach_phrase
 from ..text import as_printed
@@ -48,6 +48,7 @@ from ..validation import check_dataframe
 __all__ = ["chapter_results", "reproduction_table", "timing_table", "figure_manifest_markdown", "to_markdown",
            "BADGES", "badge", "section_of", "verdict_counts", "summary_markdown", "equation_rows", "table_rows",
            "network_ranges", "toolbox_repeats", "rbf_rows", "beyond_rows", "report_rows", "headline_table",
+           "reconstruction_frequencies",
            "rule_markdown", "HEADLINE", "FITTED_CELLS", "MSE_USED", "SUMMARY_GROUPS", "BREAKPOINT_EPOCHS"]
 
 SEEDS = [0, 1, 2, 3, 4]
@@ -70,6 +71,9 @@ def chapter_results() -> dict:
         "fits": cached(fit_geometry, equations="derived", passive_leg="fixed"),
         "printed_fits": cached(fit_geometry, equations="printed", passive_leg="fixed"),
         "speed": cached(speed_report, "paper_fit", n_batch=1000000, seed=0),
+        # Chapter 10's reconstruction set (its call, for the cache) and the member runs on file.
+        "member_cells": cached(members.member_cells, members.read_members()),
+        "member_runs": members.read_runs(),
         **_beyond_results(),
     }
 
@@ -294,17 +298,49 @@ def rbf_rows(study: dict) -> list[dict]:
 BREAKPOINT_EPOCHS = 2
 
 
+def reconstruction_frequencies(res: dict) -> dict[str, dict]:
+    """Per printed MSE (a key of :data:`~tricept_nb.studies.members.QUANTITIES`): its verdicts over
+    the reconstruction set of chapter 10 (:func:`~tricept_nb.studies.members.verdict_frequencies`
+    over the members within :data:`~tricept_nb.studies.members.TOLERANCE`), as a dict."""
+    summary = members.reconstruction_set(res["member_cells"], members.TOLERANCE)
+    in_set = summary.loc[summary["in set"], "member"].tolist() or summary["member"].tolist()
+    freq = members.verdict_frequencies(members.member_verdicts(res["member_runs"], in_set))
+    return {r["quantity"]: r for r in freq.to_dict("records")}
+
+
+def _over_members(freq: dict[str, dict], quantity: str) -> tuple[str, str]:
+    # The companion's and the headline's words on one printed MSE over the reconstruction set.
+    r = freq[quantity]
+    n = r["members"]
+    sides = ", ".join(f"{side.removesuffix(' of')} in {r[f'paper {side}']}"
+                      for side in ("below", "inside or at the edge of", "above") if r[f"paper {side}"])
+    depends = "depends on the reconstruction" if r["depends on the reconstruction"] else \
+        "does not depend on the reconstruction"
+    long = (f"; over the {n} reconstructions that fit Table 1 (chapter 10, What the paper ran) the paper's value "
+            f"lies {sides} of their bands ({r['verdicts']}): the verdict {depends}")
+    return long, f"; {depends} ({r['verdicts']}, {n} reconstructions)"
+
+
 def _network_rows(res: dict) -> list[dict]:
     rows = []
+    freq = reconstruction_frequencies(res)
     for r in network_ranges(res):
         if r["network"] != "MLP":
             continue
+        long, short = _over_members(freq, f"MLP, {r['data']}")
         companion = (f"{MSE_USED} over {len(SEEDS)} seeds and both trainlm scalings: median {r['median']:.2g}, "
-                     f"{_band_text(r)}; the paper's value lies {side_phrase(r['side'])} that band (chapter 3, Which trainlm)")
+                     f"{_band_text(r)}; the paper's value lies {side_phrase(r['side'])} that band (chapter 3, Which trainlm)"
+                     + long)
         rows.append({"item": f"MLP MSE, {r['data']} data", "paper": _g(r["paper"]), "companion": companion,
                      "evidence": {"kind": "band", "printed": r["paper"], "runs": r["values"]},
-                     "short": f"{_band_text(r)} ({len(SEEDS)} seeds × 2 trainlm scalings)"})
+                     "short": f"{_band_text(r)} ({len(SEEDS)} seeds × 2 trainlm scalings)" + short})
     rbf = rbf_rows(res["rounding"])
+    for row in rbf[:-1]:
+        quantity = row["item"].removeprefix("RBF MSE, ").replace(" data,", ",")
+        if f"RBF, {quantity}" in freq:
+            long, short = _over_members(freq, f"RBF, {quantity}")
+            row["companion"] += long
+            row["short"] += short
     rows += rbf[:-1]
     normalized = [r for r in res["mlp"] if r.data == "normalized"]
     falls = [(m.loss_curve_[0] / m.loss_curve_[10], m.loss_curve_[10] / m.loss_curve_[-1])
