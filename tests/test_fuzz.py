@@ -18,6 +18,7 @@ the package's own result tables; their tests feed them results on both sides of 
 
 from __future__ import annotations
 
+import functools
 import importlib
 import signal
 import sys
@@ -135,11 +136,30 @@ class Case:
 #: The modules the cases name, by their short names.
 _WHERE = {old.split(".", 1)[1]: new for old, new in MOVED.items()} | {
     "paper": "tricept_nb.paper.printed", "report": "tricept_nb.report.reproduction", "scaled": "tricept_nb.nets.scaled",
-    "workspace": "tricept_nb.paper.workspace", "timing": "tricept_nb.pipeline.timing"}
+    "workspace": "tricept_nb.paper.workspace", "timing": "tricept_nb.pipeline.timing",
+    "members": "tricept_nb.studies.members", "search": "tricept_nb.studies.search"}
 
 
 def _m(module):
     return importlib.import_module(_WHERE.get(module, f"tricept_nb.{module}"))
+
+
+@functools.cache
+def _stored_table(name: str):
+    # Chapter 10's tables from the files on record, built once per session.
+    members = _m("members")
+    if name == "MEMBERS":
+        return members.read_members()
+    if name == "CELLS":
+        return members.member_cells(members.read_members())
+    if name == "RUNS":
+        return members.read_runs()
+    return _m("search").search_grid(members.read_runs())
+
+
+def _stored(value):
+    # A stored table named by its key (the valid argument), anything else as given (a bad one).
+    return _stored_table(value) if isinstance(value, str) and value in ("MEMBERS", "CELLS", "RUNS", "GRID") else value
 
 
 def _case(name, call, valid, bad, **kw):
@@ -569,6 +589,33 @@ def build_cases() -> list[Case]:
         _case("rounding.rounding_draw",
               lambda df, neurons, spread: _m("rounding").rounding_draw(df, False, 0, 1, neurons=neurons, spread=spread),
               {"df": _dataset(), "neurons": 3, "spread": 200.0}, {"neurons": "count", "spread": "positive"}),
+        _case("members.member_dataset", lambda members, member, passive_leg: _m("members").member_dataset(
+                  _stored(members), member, passive_leg=passive_leg),
+              {"members": "MEMBERS", "member": "(32.93, 486.4, -35.13) #1", "passive_leg": "fixed"},
+              {"members": "df", "member": "str", "passive_leg": "choice"}),
+        _case("members.reconstruction_set", lambda cells, tolerance: _m("members").reconstruction_set(
+                  _stored(cells), tolerance), {"cells": "CELLS", "tolerance": 100.0},
+              {"cells": "df", "tolerance": "positive"}),
+        _case("members.quantity_values", lambda runs, member, quantity, rows: _m("members").quantity_values(
+                  _stored(runs), member, quantity, rows=rows),
+              {"runs": "RUNS", "member": "(32.93, 486.4, -35.13) #1", "quantity": "MLP, real", "rows": "train"},
+              {"runs": "df", "member": "str", "quantity": "choice", "rows": "choice"}),
+        _case("members.member_verdicts", lambda runs, members, rows: _m("members").member_verdicts(
+                  _stored(runs), members, rows=rows),
+              {"runs": "RUNS", "members": ["(32.93, 486.4, -35.13) #1"], "rows": "test"},
+              {"runs": "df", "members": "results", "rows": "choice"}),
+        _case("members.run_member", lambda df, network, normalized, seed, option: _m("members").run_member(
+                  df, network, normalized=normalized, seed=seed, option=option),
+              {"df": _dataset(), "network": "MLP", "normalized": True, "seed": 0, "option": "mean"},
+              {"df": "df", "network": "choice", "normalized": "bool", "seed": "seed", "option": "choice"}),
+        _case("search.search_grid", lambda runs, seeds: _m("search").search_grid(_stored(runs), seeds=seeds),
+              {"runs": "RUNS", "seeds": "shared"}, {"runs": "df", "seeds": "choice"}),
+        _case("search.best_configurations", lambda grid, k: _m("search").best_configurations(_stored(grid), k),
+              {"grid": "GRID", "k": 3}, {"grid": "df", "k": "count"}),
+        _case("search.within_factor", lambda grid, factor: _m("search").within_factor(_stored(grid), factor),
+              {"grid": "GRID", "factor": 2.0}, {"grid": "df", "factor": "positive"}),
+        _case("search.search_finding", lambda grid, factor: _m("search").search_finding(_stored(grid), factor),
+              {"grid": "GRID", "factor": 2.0}, {"grid": "df", "factor": "positive"}),
         _case("rounding.rounding_study",
               lambda df, seeds, n_draws: _m("rounding").rounding_study(df, seeds, n_draws, neurons=3, n_jobs=1),
               {"df": _dataset(), "seeds": [0], "n_draws": 1}, {"df": "df", "seeds": "seeds", "n_draws": "count0"}),
@@ -751,6 +798,9 @@ NO_INPUT = {
     "paths": {"build_dir", "figures_dir", "data_dir", "PACKAGE_DIR", "ROOT"},
     "rbf": {"RADBAS_HALF", "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"},
     "bench": {"LM_GRAM_TARGET"},
+    "members": {"STARTS", "SEEDS", "TOLERANCE", "MEDIAN_TARGET_MM", "SCALINGS", "ROWS", "QUANTITIES", "MEMBERS_CSV",
+                "RUNS_CSV", "CHAPTERS_MEMBER", "PLATEAU_CLAIM"},
+    "search": {"SEED_MODES", "CONFIG"},
     "mlp": {"JACOBIAN_SCALINGS", "MU_FLOOR", "LM_PARAMS", "DENSE_SUMMATIONS"},
     "validation": {"MAX_SAMPLES", "ParameterTypeError"},
     "speed": set(),
@@ -784,6 +834,10 @@ FROM_RESULTS = {
                "report_rows", "headline_table"},
     "experiments": {"fraction_holds", "scaling_table"},
     "scaled": {"free_variables", "rbf_rounding_bound"},
+    "members": {"fit_members", "read_members", "check_members", "member_geometry", "member_cells", "unreachable_cells",
+                "set_finding", "rbf_on_all_rows", "member_runs", "write_members", "read_runs", "check_runs",
+                "verdict_frequencies", "verdict_sentences", "share_verdicts", "share_frequencies"},
+    "search": {"ratio_table", "frontier", "recompute_configuration"},
     "rounding": {"distribution_table", "paper_side", "side_verdict", "seed_spread", "repeat_pick_summary",
                  "plateau_distribution", "plateau_flags", "distribution_sentence", "distribution_verdicts", "plateau_holds",
                  "plateau_sentence", "repeat_pick_sentence", "draws_phrase"},
@@ -798,7 +852,8 @@ NO_INPUT.update({
 MODULES = ("geometry", "kinematics", "trajectory", "data", "reconstruction", "forward", "sensitivity",
            "baselines", "speed", "bench", "symbolic", "widgets", "notebook", "cache", "provenance",
            "experiments", "figures", "report", "paper", "paths", "rbf", "mlp", "validation", "verdicts",
-           "sweeps", "book", "readme", "conditioning", "animation", "rounding", "text", "scaled", "workspace", "timing")
+           "sweeps", "book", "readme", "conditioning", "animation", "rounding", "text", "scaled", "workspace", "timing",
+           "members", "search")
 
 
 def classify(case: Case, param: str, value) -> tuple[str, str]:

@@ -476,6 +476,8 @@ def quantity_values(runs: pd.DataFrame, member: str, quantity: str, *, rows: str
     held against: the MLP over both trainlm scalings × seeds, the RBF as the toolbox runs it
     over seeds, its MSE over ``rows``."""
     runs = check_runs(runs)
+    if not isinstance(member, str):
+        raise ParameterTypeError(f"member={member!r} must be a member's label (str)")
     quantity = check_choice(quantity, "quantity", tuple(QUANTITIES))
     net, data, neurons, _ = QUANTITIES[quantity]
     rows = _check_rows(rows, net)
