@@ -11,7 +11,8 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     "reproduction": [
         "BADGES", "BREAKPOINT_EPOCHS", "FITTED_CELLS", "HEADLINE", "MSE_USED", "SUMMARY_GROUPS", "badge",
         "beyond_rows", "chapter_results", "equation_rows", "figure_manifest_markdown", "headline_table",
-        "network_ranges", "rbf_rows", "report_rows", "reproduction_table", "rule_markdown", "section_of",
-        "summary_markdown", "table_rows", "timing_table", "to_markdown", "toolbox_repeats", "verdict_counts"
+        "network_ranges", "rbf_rows", "reconstruction_frequencies", "report_rows", "reproduction_table",
+        "rule_markdown", "section_of", "summary_markdown", "table_rows", "timing_table", "to_markdown",
+        "toolbox_repeats", "verdict_counts"
     ],
 })
