@@ -98,10 +98,11 @@ STARTS = 3
 #: The seeds of every member's runs: each draws dividerand's split and the MLP's weights.
 SEEDS = (0, 1, 2, 3, 4)
 #: The set's tolerance, in printed precisions, on every reachable cell. No member comes near
-#: the printed precision (issue 20: none within 1000); this tolerance is stated, not fitted:
+#: the printed precision (none comes within 1000 of it); this tolerance is stated, not fitted:
 #: 20 000 precisions is 1 mm on a leg median or c's mean.
 TOLERANCE = 20_000.0
-#: How close issue 20 asks a member to bring the leg medians (unless a bound rules them out) [mm].
+#: How close a member must bring the leg medians to count as matching them (unless a bound rules
+#: them out) [mm].
 MEDIAN_TARGET_MM = 0.05
 #: trainlm's two damping scalings (:class:`~tricept_nb.nets.mlp.LMRegressor`).
 SCALINGS = ("mean", "sum")
