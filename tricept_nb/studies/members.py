@@ -456,7 +456,7 @@ def write_members(members_path=None, runs_path=None, *, starts: int = STARTS, se
 
 
 def read_runs(path=None) -> pd.DataFrame:
-    """The runs as :func:`member_runs` returns them, from ``path`` (default :data:`RUNS_CSV`)."""
+    """The runs as :func:`member_runs` returns them, from ``path`` (default ``RUNS_CSV``)."""
     path = RUNS_CSV if path is None else check_path(path)
     if not path.is_file():
         raise ValueError(f"path={str(path)!r} is not a file; write it with python -m tricept_nb.studies.members")
@@ -576,7 +576,7 @@ def share_verdicts(runs: pd.DataFrame, members) -> pd.DataFrame:
     seeds, the RBF as the toolbox runs it at 20 neurons), and the verdict by the report's rule
     (a share of runs, :func:`~tricept_nb.paper.verdicts.judge`); and Section 4.3's plateau
     (:data:`PLATEAU_CLAIM`: the training MSE of the toolbox runs on real data at 20 neurons less
-    than :data:`~tricept_nb.studies.experiments.FLAT_SHARE` below its value at 14, by
+    than ``experiments.FLAT_SHARE`` below its value at 14, by
     :func:`~tricept_nb.studies.rounding.plateau_flags`, the rule chapter 4 counts a flat run by)."""
     runs = check_runs(runs)
     members = _check_labels(members)
