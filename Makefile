@@ -30,7 +30,7 @@ PHASES := $(BUILD)/phases
 begin = @mkdir -p $(PHASES) && date +%s.%N > $(PHASES)/$(1).start
 end = @date +%s.%N > $(PHASES)/$(1).end
 
-.PHONY: install test test-steps test-unit test-kernels test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
+.PHONY: install test test-steps test-unit test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -138,23 +138,13 @@ ifneq ($(filter test-steps,$(MAKECMDGOALS)),)
 test-lab: $(filter-out $(REPORT),$(EXECUTED))
 test-book-render test-outputs test-readme: $(EXECUTED)
 test-browser-check test-book-checks: test-book-render
-test-kernels: $(EXECUTED)
 endif
-test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab test-kernels
+test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab
 
-# The unit tests in two parts: the notebook runner's tests (tests/pipeline/test_notebook.py) start
-# kernels and mostly wait on them, so within make test they run beside the book, where a core is
-# idle, and the rest beside chapter 4 (make unit runs all of them at once).
-KERNEL_TESTS := tests/pipeline/test_notebook.py
 test-unit: install
 	$(call begin,unit)
-	@$(ONCE) unit -- $(BIN)/python -m pytest tests --ignore=$(KERNEL_TESTS)
+	@$(ONCE) unit -- $(BIN)/python -m pytest tests
 	$(call end,unit)
-
-test-kernels: install
-	$(call begin,kernels)
-	@$(ONCE) kernels -- $(BIN)/python -m pytest $(KERNEL_TESTS)
-	$(call end,kernels)
 
 test-outputs: install
 	$(call begin,outputs)

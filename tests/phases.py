@@ -20,7 +20,6 @@ LABELS = {
     "test": "make test, in all",
     "install": "install (make install)",
     "unit": "unit tests",
-    "kernels": "unit tests: the notebook runner",
     "outputs": "outputs comparison",
     "readme": "readme check",
     "book": "book (jupyter-book -W)",
