@@ -434,6 +434,10 @@ def build_cases() -> list[Case]:
                   geometry, poses, surrogates),
               {"geometry": G, "poses": P, "surrogates": []},
               {"geometry": "geometry", "poses": "poses", "surrogates": "dict"}),
+        _case("kinematics.passive_leg_gap", lambda poses, geometry, small_tilt: _m("kinematics").passive_leg_gap(
+                  poses, geometry, small_tilt=small_tilt),
+              {"poses": P, "geometry": G, "small_tilt": 0.05},
+              {"poses": "poses", "geometry": "geometry", "small_tilt": "positive"}),
         _case("forward.fk_study", lambda geometry_preset, n_test, seed: _m("forward").fk_study(
                   geometry_preset, n_test, seed),
               {"geometry_preset": "paper_fit", "n_test": 10, "seed": 0},

@@ -45,17 +45,6 @@ def test_chapter_notebook_stops_on_a_bad_value(tmp_path):
     assert "\n" not in str(info.value)  # one line, not papermill's traceback
 
 
-def test_chapter_1_runs_at_the_smallest_n_check(tmp_path, monkeypatch):
-    # n_check = 1 used to fail: no pose with a small tilt left the maximum of an empty array.
-    from pathlib import Path
-
-    monkeypatch.setenv("TRICEPT_BUILD", str(tmp_path / "build"))
-    nb = Path(__file__).resolve().parents[2] / "notebooks" / "01_kinematics.ipynb"
-    run_notebook(nb, tmp_path / "out.ipynb", {"n_check": 1}, kernel_name="python3")
-    assert "no pose with a tilt below" in (tmp_path / "out.ipynb").read_text() or \
-        "for tilts below" in (tmp_path / "out.ipynb").read_text()
-
-
 def test_chapters_check_parameters_with_the_package_checks():
     import numpy as np
 
@@ -161,3 +150,9 @@ def test_a_kernel_slow_to_exit_finishes_its_exit_handlers(tmp_path):
     nbformat.write(nb, path)
     run_notebook(path, tmp_path / "out.ipynb", kernel_name="python3")
     assert marker.read_text() == "ok"
+
+
+def test_cli_makes_the_output_folder(tiny_notebook, tmp_path):
+    out = tmp_path / "not" / "yet" / "o.ipynb"
+    assert main([str(tiny_notebook), str(out), "-p", "seed", "2"]) == 0
+    assert out.is_file()

@@ -211,3 +211,22 @@ def test_forward_rejects_bad_options():
         forward_kinematics(q, g, tol=0.0)
     with pytest.raises(ValueError, match="max_iter"):
         forward_kinematics(q, g, max_iter=0)
+
+
+def test_the_passive_leg_gap_with_no_pose_of_small_tilt():
+    # Chapter 1 at n_check = 1 used to fail: no pose with a small tilt left the maximum of an
+    # empty array. One tilted pose: no small-tilt maximum, and the gap is that pose's.
+    from tricept_nb.robot.kinematics import passive_leg_gap
+
+    g = TriceptGeometry.paper_fit()
+    pose = np.array([[0.3, -0.2, 520.0]])
+    gap = passive_leg_gap(pose, g)
+    direct = np.abs(inverse_kinematics(pose, g, passive_leg="rotating") - inverse_kinematics(pose, g))
+    assert gap["n_small"] == 0 and gap["small_max"] is None
+    assert gap["max"] == direct.max() and gap["median"] == np.median(direct)
+    poses = np.array([[0.01, 0.02, 520.0], [0.3, -0.2, 520.0], [0.0, 0.04, 540.0]])
+    gap = passive_leg_gap(poses, g)
+    small = np.abs(inverse_kinematics(poses[[0, 2]], g, passive_leg="rotating") - inverse_kinematics(poses[[0, 2]], g))
+    assert gap["n_small"] == 2 and gap["small_max"] == small.max()
+    with pytest.raises(ValueError, match="small_tilt"):
+        passive_leg_gap(poses, g, small_tilt=0.0)

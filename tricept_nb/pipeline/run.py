@@ -133,6 +133,9 @@ def main(argv: list[str] | None = None) -> int:
         before = _data_files()
     import papermill as pm
 
+    # The executed notebook's folder is made here, as make does (papermill refuses a missing one
+    # with a traceback).
+    Path(args.output).resolve().parent.mkdir(parents=True, exist_ok=True)
     try:
         extra = {"kernel_name": args.kernel} if args.kernel else {}
         run_notebook(args.input, args.output, params, timeout=args.timeout, **extra)

@@ -10,7 +10,8 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     ],
     "kinematics": [
         "ANGLE_LIMIT", "ForwardKinematicsResult", "check_leg_lengths", "check_poses", "correctly_rounded_cos_sin",
-        "forward_kinematics", "inverse_kinematics", "jacobian", "joint_positions", "rotation_from_angles"
+        "forward_kinematics", "inverse_kinematics", "jacobian", "joint_positions", "passive_leg_gap",
+        "rotation_from_angles"
     ],
     "symbolic": [
         "Erratum", "a", "b", "base_matrix", "c", "d", "derived_joint_matrix", "derived_joint_matrix_rotating",

@@ -24,6 +24,7 @@ __all__ = [
     "rotation_from_angles",
     "joint_positions",
     "inverse_kinematics",
+    "passive_leg_gap",
     "jacobian",
     "forward_kinematics",
 ]
@@ -301,6 +302,25 @@ def inverse_kinematics(
 def _inverse(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str, reproducible: bool = False) -> np.ndarray:
     diff = _joint_positions(x, geometry, passive_leg, reproducible) - geometry.base_points()
     return np.sqrt((diff[..., 0] * diff[..., 0] + diff[..., 1] * diff[..., 1]) + diff[..., 2] * diff[..., 2])
+
+
+def passive_leg_gap(poses, geometry: TriceptGeometry, *, small_tilt: float = 0.05) -> dict:
+    """How far the two passive-leg models' leg lengths differ over ``poses``: the largest and
+    the median ``|q(rotating) − q(fixed)|`` [mm], and the largest over the poses whose tilt
+    ``hypot(θ, ψ)`` is below ``small_tilt`` rad (None when no pose is, with ``n_small`` 0).
+
+    Returns
+    -------
+    dict
+        ``max``, ``median``, ``small_tilt``, ``small_max`` (float or None), ``n_small``.
+    """
+    poses = check_poses(poses)
+    geometry = check_geometry(geometry)
+    small_tilt = check_real(small_tilt, "small_tilt", minimum=0.0, exclusive_minimum=True)
+    gap = np.abs(inverse_kinematics(poses, geometry, passive_leg="rotating") - inverse_kinematics(poses, geometry))
+    small = np.hypot(poses[:, 0], poses[:, 1]) < small_tilt
+    return {"max": float(gap.max()), "median": float(np.median(gap)), "small_tilt": small_tilt,
+            "small_max": float(gap[small].max()) if small.any() else None, "n_small": int(small.sum())}
 
 
 def jacobian(poses, geometry: TriceptGeometry, *, passive_leg: str = "fixed") -> np.ndarray:
