@@ -131,13 +131,16 @@ test:
 # make test's steps, on two job slots: the longest chapter and the unit tests first, then the
 # other chapters as slots free; the report (it reads the other chapters' results) -> book ->
 # browser check, the longest chain, with the JupyterLab check (it runs chapter 1 live from its
-# source) beside the report, the outputs comparison and the README check beside the book, and
-# the book's HTML checks beside the browser check. These orderings hold only within make test:
+# source) beside the report, the outputs comparison and the README check after it, beside the
+# book, and the book's HTML checks beside the browser check. These orderings hold only within make test:
 # each step also runs alone (make test-lab, ...).
 ifneq ($(filter test-steps,$(MAKECMDGOALS)),)
 test-lab: $(filter-out $(REPORT),$(EXECUTED))
 test-book-render test-outputs test-readme: $(EXECUTED)
 test-browser-check test-book-checks: test-book-render
+# After the JupyterLab check, on its slot: when the book is built, the browser check takes the
+# free slot at once, not after them.
+test-outputs test-readme: test-lab
 endif
 test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab
 
