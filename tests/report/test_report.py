@@ -201,4 +201,4 @@ def test_the_network_verdicts_over_the_reconstructions_count_the_set():
         assert r["paper below"] <= below and r["paper above"] <= above
         long, short = report._over_members(freq, quantity)
         dep = "depends on the reconstruction" if r["depends on the reconstruction"] else "does not depend"
-        assert dep in long and dep in short and f"{len(in_set)} reconstructions" in short
+        assert dep in long and dep in short and f"({len(in_set)} reconstructions: " in short

@@ -318,7 +318,7 @@ def _over_members(freq: dict[str, dict], quantity: str) -> tuple[str, str]:
         "does not depend on the reconstruction"
     long = (f"; over the {n} reconstructions that fit Table 1 (chapter 10, What the paper ran) the paper's value "
             f"lies {sides} of their bands ({r['verdicts']}): the verdict {depends}")
-    return long, f"; {depends} ({r['verdicts']}, {n} reconstructions)"
+    return long, f"; {depends} ({n} reconstructions: {r['verdicts']})"
 
 
 def _network_rows(res: dict) -> list[dict]:
