@@ -839,6 +839,7 @@ FROM_RESULTS = {
     "experiments": {"fraction_holds", "scaling_table"},
     "scaled": {"free_variables", "rbf_rounding_bound"},
     "members": {"fit_members", "read_members", "check_members", "member_geometry", "member_cells", "unreachable_cells",
+                "judged_members",
                 "set_finding", "rbf_on_all_rows", "member_runs", "write_members", "read_runs", "check_runs",
                 "verdict_frequencies", "verdict_sentences", "share_verdicts", "share_frequencies"},
     "search": {"ratio_table", "frontier", "recompute_configuration"},

@@ -288,7 +288,7 @@ class NewRBRegressor(MultiOutputRegressor):
                 solved = _solved(design, t, self.solver)
             else:
                 solved = None
-            path.append(solved and solved[:2])
+            path.append(None if solved is None else solved[:2])
             losses.append(solved[3] if solved else np.nan)
             ranks.append(solved[2] if solved else -1)
             # designrb tests the goal from the second neuron on.

@@ -303,8 +303,7 @@ def reconstruction_frequencies(res: dict) -> dict[str, dict]:
     the reconstruction set of chapter 10 (:func:`~tricept_nb.studies.members.verdict_frequencies`
     over the members within :data:`~tricept_nb.studies.members.TOLERANCE`), as a dict."""
     summary = members.reconstruction_set(res["member_cells"], members.TOLERANCE)
-    in_set = summary.loc[summary["in set"], "member"].tolist() or summary["member"].tolist()
-    freq = members.verdict_frequencies(members.member_verdicts(res["member_runs"], in_set))
+    freq = members.verdict_frequencies(members.member_verdicts(res["member_runs"], members.judged_members(summary)))
     return {r["quantity"]: r for r in freq.to_dict("records")}
 
 
@@ -335,10 +334,12 @@ def _network_rows(res: dict) -> list[dict]:
                      "evidence": {"kind": "band", "printed": r["paper"], "runs": r["values"]},
                      "short": f"{_band_text(r)} ({len(SEEDS)} seeds × 2 trainlm scalings)" + short})
     rbf = rbf_rows(res["rounding"])
+    # The printed RBF MSEs by the item rbf_rows gives their rows.
+    printed = {f"RBF MSE, {data} data, {neurons} neurons": q
+               for q, (net, data, neurons, _) in members.QUANTITIES.items() if net == "RBF"}
     for row in rbf[:-1]:
-        quantity = row["item"].removeprefix("RBF MSE, ").replace(" data,", ",")
-        if f"RBF, {quantity}" in freq:
-            long, short = _over_members(freq, f"RBF, {quantity}")
+        if row["item"] in printed:
+            long, short = _over_members(freq, printed[row["item"]])
             row["companion"] += long
             row["short"] += short
     rows += rbf[:-1]

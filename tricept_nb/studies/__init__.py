@@ -46,10 +46,11 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     ],
     "members": [
         "CHAPTERS_MEMBER", "MEDIAN_TARGET_MM", "MEMBERS_CSV", "PLATEAU_CLAIM", "QUANTITIES", "ROWS", "RUNS_CSV",
-        "SCALINGS", "SEEDS", "STARTS", "TOLERANCE", "check_members", "check_runs", "fit_members", "member_cells",
-        "member_dataset", "member_geometry", "member_runs", "member_verdicts", "quantity_values", "rbf_on_all_rows",
-        "read_members", "read_runs", "reconstruction_set", "run_member", "set_finding", "share_frequencies",
-        "share_verdicts", "unreachable_cells", "verdict_frequencies", "verdict_sentences", "write_members"
+        "SCALINGS", "SEEDS", "STARTS", "TOLERANCE", "check_members", "check_runs", "fit_members", "judged_members",
+        "member_cells", "member_dataset", "member_geometry", "member_runs", "member_verdicts", "quantity_values",
+        "rbf_on_all_rows", "read_members", "read_runs", "reconstruction_set", "run_member", "set_finding",
+        "share_frequencies", "share_verdicts", "unreachable_cells", "verdict_frequencies", "verdict_sentences",
+        "write_members"
     ],
     "rounding": [
         "N_DRAWS", "N_JOBS", "PAPER_AT", "QUANTILES", "distribution_sentence", "distribution_table",

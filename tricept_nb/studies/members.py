@@ -37,10 +37,10 @@ import pandas as pd
 
 from ..nets.mlp import LMRegressor
 from ..nets.rbf import NewRBRegressor
-from ..paper.data import make_dataset
+from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS, make_dataset
 from ..paper.printed import MLP, RBF
 from ..paper.reconstruction import median_bound, printed_medians
-from ..paper.trajectory import chapters_stroke_counts, stroke_trajectory
+from ..paper.trajectory import chapters_stroke_counts, minmax_scaler, stroke_trajectory
 from ..paper.verdicts import BAND, band_side, judge, side_phrase
 from ..pipeline.paths import ROOT
 from ..robot.geometry import TriceptGeometry
@@ -76,6 +76,7 @@ __all__ = [
     "member_dataset",
     "member_cells",
     "reconstruction_set",
+    "judged_members",
     "unreachable_cells",
     "set_finding",
     "run_member",
@@ -159,20 +160,17 @@ def fit_members(*, starts: int = STARTS, candidates: int = 8, max_steps: int = 2
     progress = check_bool(progress, "progress")
     study = joint.joint_study(seeds=starts, candidates=candidates, max_steps=max_steps, passive_leg=passive_leg,
                               progress=progress)
-    rows = []
-    for r in study["members"].itertuples(index=False):
-        g = TriceptGeometry(r.a, r.b, r.d)
+    def row(member, solution, start, g, loss, counts):
         bound = median_bound(g, passive_leg=passive_leg).set_index("leg")["bound [mm]"]
-        rows.append({"member": f"{r.solution} #{r.seed}", "solution": r.solution, "start": int(r.seed),
-                     "a": float(r.a), "b": float(r.b), "d": float(r.d), "loss": float(r.loss),
-                     "counts": " ".join(str(int(c)) for c in r.counts),
-                     **{f"bound {leg}": float(bound[leg]) for leg in ("q1", "q2", "q3")}})
+        return {"member": member, "solution": solution, "start": int(start), "a": float(g.a), "b": float(g.b),
+                "d": float(g.d), "loss": float(loss), "counts": " ".join(str(int(c)) for c in counts),
+                **{f"bound {leg}": float(bound[leg]) for leg in ("q1", "q2", "q3")}}
+
+    rows = [row(f"{r.solution} #{r.seed}", r.solution, r.seed, TriceptGeometry(r.a, r.b, r.d), r.loss, r.counts)
+            for r in study["members"].itertuples(index=False)]
     if chapters:
-        g = TriceptGeometry.paper_fit()
-        bound = median_bound(g, passive_leg=passive_leg).set_index("leg")["bound [mm]"]
-        rows.append({"member": CHAPTERS_MEMBER, "solution": "chapters", "start": 0, "a": g.a, "b": g.b, "d": g.d,
-                     "loss": float("nan"), "counts": " ".join(str(int(c)) for c in chapters_stroke_counts()),
-                     **{f"bound {leg}": float(bound[leg]) for leg in ("q1", "q2", "q3")}})
+        rows.append(row(CHAPTERS_MEMBER, "chapters", 0, TriceptGeometry.paper_fit(), float("nan"),
+                        chapters_stroke_counts()))
     return pd.DataFrame(rows)
 
 
@@ -279,6 +277,13 @@ def reconstruction_set(cells: pd.DataFrame, tolerance: float = TOLERANCE) -> pd.
     return pd.DataFrame(rows)
 
 
+def judged_members(summary: pd.DataFrame) -> list[str]:
+    """The members the verdicts are taken over: those in the set (:func:`reconstruction_set`),
+    or every member when the set is empty."""
+    summary = check_dataframe(summary, "summary", ("member", "in set"))
+    return summary.loc[summary["in set"], "member"].tolist() or summary["member"].tolist()
+
+
 def unreachable_cells(cells: pd.DataFrame) -> pd.DataFrame:
     """The cells proven unreachable, one row each: member, cell, printed value, the member's
     median bound and by how much the printed value lies below it [mm]."""
@@ -343,32 +348,33 @@ def run_member(df: pd.DataFrame, network: str, *, normalized: bool, seed: int, o
     network = check_choice(network, "network", ("MLP", "RBF"))
     option = check_choice(option, "option", SCALINGS if network == "MLP" else tuple(RBF_VARIANTS))
     split = make_split(df, normalized=normalized, seed=seed)
-    recorded = {}
     y_all = np.vstack([split.y_train, split.y_test])
     data = "normalized" if normalized else "real"
+    nan = float("nan")
     if network == "MLP":
         model = LMRegressor(hidden_layer_size=MLP["hidden_neurons"], max_epochs=MLP["epochs"], random_state=seed,
                             jacobian_scaling=option).fit(split.x_train, split.y_train)
-        staged = {0: (model.predict(split.x_train), model.predict(split.x_test))}
         kept = model.best_epoch_
-        recorded[0] = (float(model.loss_curve_[kept]),
-                       float(model.validation_curve_[kept]) if len(model.validation_curve_) else float("nan"))
+        # The toolbox's own record at the kept epoch: the training MSE and the validation MSE.
+        fit_mse = float(model.loss_curve_[kept])
+        validation_mse = float(model.validation_curve_[kept]) if len(model.validation_curve_) else nan
+        staged = {0: (model.predict(split.x_train), model.predict(split.x_test))}
     else:
         spread = RBF["spread_normalized"] if normalized else RBF["spread_real"]
-        model = NewRBRegressor(spread=spread, max_neurons=RBF["max_neurons"], **RBF_VARIANTS[option])
+        counts = (RBF["neurons_at_mse_real"], RBF["max_neurons"])
+        model = NewRBRegressor(spread=spread, max_neurons=RBF["max_neurons"], solve_at=counts, **RBF_VARIANTS[option])
         model.fit(split.x_train, split.y_train)
         train_path = list(model.staged_predict(split.x_train))
         test_path = list(model.staged_predict(split.x_test))
-        staged = {n: (train_path[min(n, len(train_path)) - 1], test_path[min(n, len(test_path)) - 1])
-                  for n in (RBF["neurons_at_mse_real"], RBF["max_neurons"])}
+        staged = {n: (train_path[min(n, len(train_path)) - 1], test_path[min(n, len(test_path)) - 1]) for n in counts}
+        fit_mse = validation_mse = nan  # the RBF's record is newrb on every row (rbf_on_all_rows)
     rows = []
     for neurons, (p_train, p_test) in staged.items():
         errors = np.abs(split.y_test - p_test)
         rows.append({"network": network, "data": data, "option": option, "seed": int(seed), "neurons": neurons,
                      "train MSE": _mse(split.y_train, p_train), "test MSE": _mse(split.y_test, p_test),
                      "all MSE": _mse(y_all, np.vstack([p_train, p_test])),
-                     "fit MSE": recorded.get(neurons, (float("nan"),))[0],
-                     "validation MSE": recorded.get(neurons, (float("nan"), float("nan")))[1],
+                     "fit MSE": fit_mse, "validation MSE": validation_mse,
                      **{_share_column(t): float(np.mean(errors < t)) for t in _THRESHOLDS}})
     return rows
 
@@ -380,9 +386,6 @@ def rbf_on_all_rows(df: pd.DataFrame, *, normalized: bool, option: str) -> dict[
     Normalized data are mapped to [0, 1] over the whole data set, as
     :func:`~tricept_nb.studies.experiments.make_split` maps them.
     """
-    from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS
-    from ..paper.trajectory import minmax_scaler
-
     df = check_dataframe(df, "df", (*INPUT_COLUMNS, *TARGET_COLUMNS))
     normalized = check_bool(normalized, "normalized")
     option = check_choice(option, "option", tuple(RBF_VARIANTS))
@@ -391,9 +394,11 @@ def rbf_on_all_rows(df: pd.DataFrame, *, normalized: bool, option: str) -> dict[
     if normalized:
         x, y = minmax_scaler(x).transform(x), minmax_scaler(y).transform(y)
     spread = RBF["spread_normalized"] if normalized else RBF["spread_real"]
-    model = NewRBRegressor(spread=spread, max_neurons=RBF["max_neurons"], **RBF_VARIANTS[option]).fit(x, y)
+    counts = (RBF["neurons_at_mse_real"], RBF["max_neurons"])
+    model = NewRBRegressor(spread=spread, max_neurons=RBF["max_neurons"], solve_at=counts,
+                           **RBF_VARIANTS[option]).fit(x, y)
     curve = model.loss_curve_
-    return {n: float(curve[min(n, len(curve)) - 1]) for n in (RBF["neurons_at_mse_real"], RBF["max_neurons"])}
+    return {n: float(curve[min(n, len(curve)) - 1]) for n in counts}
 
 
 def member_runs(members: pd.DataFrame, seeds=SEEDS, *, progress: bool = False) -> pd.DataFrame:
