@@ -21,6 +21,11 @@ export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# Bytecode is kept, in the venv and beside the package's own modules (both ignored by git), even
+# where the environment asks Python not to write it (as many container images do): every process
+# would otherwise compile again each module it imports (a chapter's imports take 9.3 s instead of
+# 2.5 s).
+unexport PYTHONDONTWRITEBYTECODE
 # RERUN=1: execute every notebook, build the book and run every check, whatever ran before.
 export RERUN
 # $(call begin,NAME) and $(call end,NAME): recipe lines that record when a phase of make test
@@ -35,9 +40,11 @@ end = @date +%s.%N > $(PHASES)/$(1).end
 install: $(STAMP)
 
 # The venv's own pip (23.2 with Python 3.11) resolves environment.txt in twice the time of a
-# current one, so the venv gets this pip first. pip byte-compiles every file it installs, on one
-# core; instead, all but the packages' own test suites are compiled once on every core (Python
-# would compile the rest on first import, but not keep it where PYTHONDONTWRITEBYTECODE is set).
+# current one, so the venv gets this pip first. pip would byte-compile all 12 400 files it
+# installs (77 s on one core; compileall on two cores, 16 s); nothing is compiled at install: a
+# module is compiled when it is first imported and its bytecode kept (PYTHONDONTWRITEBYTECODE is
+# unset for every command of this Makefile, above), so that only the modules that run, about
+# 3 500, are compiled, once.
 # The editable install runs with -qq: pip 26 passes on setuptools' warning that it is editable.
 PIP_VERSION := 26.3.1
 PIP_INSTALL = $(BIN)/python -m pip install --quiet --disable-pip-version-check --no-compile
@@ -47,9 +54,8 @@ $(STAMP): environment.txt constraints.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(PIP_INSTALL) pip==$(PIP_VERSION)
 	$(PIP_INSTALL) -r environment.txt -c constraints.txt
-	$(BIN)/python -m compileall -q -j0 -x '/tests?/' $(VENV)/lib >/dev/null
 	$(PIP_INSTALL) --quiet --no-deps --no-build-isolation -e .
-	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (tricept-nb)" >/dev/null
+	$(BIN)/python -m tricept_nb.pipeline.kernel --install >/dev/null
 	touch $(STAMP)
 	$(call end,install)
 

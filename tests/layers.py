@@ -157,6 +157,10 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
     return out
 
 
+#: Modules that are commands (``python -m``), not library API: not in their subpackage's exports.
+COMMANDS = {("pipeline", "run"), ("pipeline", "kernel")}
+
+
 def write_exports(package: Path) -> list[Path]:
     """Rewrite the export lists of each subpackage's ``__init__`` from its modules' ``__all__``
     (``python tests/layers.py --write-exports``): the lists ``test_layers`` checks."""
@@ -167,7 +171,7 @@ def write_exports(package: Path) -> list[Path]:
     for init in sorted(package.glob("*/__init__.py")):
         exports = {}
         for path in sorted(init.parent.glob("*.py")):
-            if path.name == "__init__.py" or path.name.startswith("_") or (init.parent.name, path.stem) == ("pipeline", "run"):
+            if path.name == "__init__.py" or path.name.startswith("_") or (init.parent.name, path.stem) in COMMANDS:
                 continue
             for node in ast.parse(path.read_text()).body:
                 if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "__all__" for t in node.targets):

@@ -7,7 +7,7 @@ import warnings
 from pathlib import Path
 
 import pytest
-from layers import LAYERS, modules, violations
+from layers import COMMANDS, LAYERS, modules, violations
 
 PACKAGE = Path(__file__).resolve().parents[1] / "tricept_nb"
 
@@ -49,7 +49,7 @@ def test_each_subpackage_exports_its_modules_public_names(sub):
     package = importlib.import_module(f"tricept_nb.{sub}")
     expected = set()
     for path in (PACKAGE / sub).glob("*.py"):
-        if path.name != "__init__.py" and not (sub == "pipeline" and path.stem == "run"):
+        if path.name != "__init__.py" and (sub, path.stem) not in COMMANDS:
             expected |= set(_declared_all(path))
     assert set(package.__all__) == expected
     for name in package.__all__:
