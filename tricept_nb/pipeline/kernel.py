@@ -9,10 +9,10 @@ meanwhile leaves its loop, and the interpreter's exit handlers stop the IOPub th
 last, it is stopped first) and then join the control thread. When the IOPub thread stops between
 a flush's check that it is alive and its handing the flush over, the control thread waits for it,
 up to ``OutStream.flush_timeout`` (10 s) a flush, and the exit waits on the control thread:
-measured here, one kernel in six took 10 to 60 s to exit after its last cell,
-tens of seconds of a core in every ``make test``. :class:`KernelApp` ends the control and
-shell-channel threads when the main loop ends, while the IOPub thread still runs; everything
-else is ipykernel's own.
+measured here, one kernel in six took 10 to 60 s to exit after its last cell, tens of seconds
+of a core in every ``make test``. ``KernelApp``, an ``IPKernelApp`` with its own ``start``, ends
+the control and shell-channel threads when the main loop ends, while the IOPub thread still
+runs; everything else is ipykernel's own.
 """
 
 from __future__ import annotations
@@ -57,6 +57,7 @@ def install(prefix: str = sys.prefix, name: str = "python3",
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``--install``: :func:`install`; anything else: the kernel, with ipykernel's arguments."""
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv == ["--install"]:
         print(f"kernelspec python3 installed in {install()}")
