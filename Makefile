@@ -62,13 +62,19 @@ $(STAMP): environment.txt constraints.txt pyproject.toml
 unit: install
 	$(BIN)/python -m pytest tests
 
+# The chapters' kernels (and those of the tests and the JupyterLab check) are forked by a server
+# that has imported numpy, pandas, scipy, scikit-learn, IPython and the package once
+# (tricept_nb.pipeline.kernel --serve): about 2 s of a core saved per kernel. It serves only
+# requests from the same interpreter, environment and package sources; others start as usual.
+KERNEL_SERVER = $(BIN)/python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --serve --
+
 # Re-execute every notebook with papermill into build/notebooks, regenerating build/figures.
 # Two at a time. A notebook whose inputs (itself, the package, the pinned environment, the
 # figures its last run wrote) are those of its last successful run is not executed again
 # (tricept_nb.pipeline.run --skip-unchanged); RERUN=1 executes every one.
 notebooks: install
 	@mkdir -p $(BUILD)/notebooks
-	@$(MAKE) --no-print-directory -j2 $(EXECUTED)
+	@$(KERNEL_SERVER) $(MAKE) --no-print-directory -j2 $(EXECUTED)
 
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
 	$(call begin,notebook-$*)
@@ -128,7 +134,7 @@ test:
 	@rm -rf $(PHASES)
 	$(call begin,test)
 	@$(MAKE) --no-print-directory install
-	@$(MAKE) --no-print-directory -j2 test-steps || { $(BIN)/python -S tests/phases.py; exit 1; }
+	@$(KERNEL_SERVER) $(MAKE) --no-print-directory -j2 test-steps || { $(BIN)/python -S tests/phases.py; exit 1; }
 	$(call end,test)
 	@$(BIN)/python -S tests/phases.py
 	@echo "make test: all checks passed"

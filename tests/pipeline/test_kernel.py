@@ -1,10 +1,14 @@
-"""The project's kernel: ipykernel's, whose control thread ends before the exit handlers run."""
+"""The project's kernel: ipykernel's, whose control thread ends before the exit handlers run; and
+the kernel server, whose forked kernels behave as kernels started alone."""
 
 from __future__ import annotations
 
 import json
+import subprocess
 import sys
+import textwrap
 
+import pytest
 from ipykernel.kernelapp import IPKernelApp
 
 from tricept_nb.pipeline import kernel
@@ -25,14 +29,17 @@ class _Thread:
         self.alive = False
 
 
+def _app(monkeypatch, log, control, shell):
+    monkeypatch.setattr(IPKernelApp, "start", lambda self: log.append("loop ended"))
+    app_class = kernel.kernel_app()
+    monkeypatch.setattr(app_class, "control_thread", control, raising=False)
+    monkeypatch.setattr(app_class, "shell_channel_thread", shell, raising=False)
+    return app_class.__new__(app_class)  # no sockets: only start() is run
+
+
 def test_the_control_and_shell_channel_threads_end_when_the_loop_ends(monkeypatch):
     log = []
-    monkeypatch.setattr(IPKernelApp, "start", lambda self: log.append("loop ended"))
-    app = kernel.KernelApp.__new__(kernel.KernelApp)  # no sockets: only start() is run
-    threads = {"control_thread": _Thread(log, "control"), "shell_channel_thread": _Thread(log, "shell")}
-    monkeypatch.setattr(kernel.KernelApp, "control_thread", threads["control_thread"], raising=False)
-    monkeypatch.setattr(kernel.KernelApp, "shell_channel_thread", threads["shell_channel_thread"], raising=False)
-    app.start()
+    _app(monkeypatch, log, _Thread(log, "control"), _Thread(log, "shell")).start()
     # Stopped and joined in the main thread, after its loop and before the interpreter's exit
     # handlers (which stop the IOPub thread the control thread's last flushes go through).
     assert log == ["loop ended", "control.stop", "control.join", "shell.stop", "shell.join"]
@@ -40,14 +47,10 @@ def test_the_control_and_shell_channel_threads_end_when_the_loop_ends(monkeypatc
 
 def test_a_thread_already_ended_is_left_alone(monkeypatch):
     log = []
-    monkeypatch.setattr(IPKernelApp, "start", lambda self: None)
-    app = kernel.KernelApp.__new__(kernel.KernelApp)
     done = _Thread(log, "control")
     done.alive = False
-    monkeypatch.setattr(kernel.KernelApp, "control_thread", done, raising=False)
-    monkeypatch.setattr(kernel.KernelApp, "shell_channel_thread", None, raising=False)
-    app.start()
-    assert log == []
+    _app(monkeypatch, log, done, None).start()
+    assert log == ["loop ended"]
 
 
 def test_install_writes_ipykernels_spec_with_this_module(tmp_path):
@@ -65,3 +68,128 @@ def test_the_installed_kernel_is_this_one():
 
     argv = KernelSpecManager().get_kernel_spec("python3").argv
     assert argv[argv.index("-m") + 1] == "tricept_nb.pipeline.kernel"
+
+
+# What the served command does, in one server's lifetime: each entry of the JSON it prints is
+# checked by a test below.
+SERVED = textwrap.dedent(r'''
+    import asyncio, json, os, signal, sys, time
+    from pathlib import Path
+    import nbformat
+    from tricept_nb.pipeline.notebook import run_notebook, _patient_kernel_manager
+
+    folder = Path(sys.argv[1])
+    server = os.getppid()
+
+    def notebook(name, *sources):
+        nb = nbformat.v4.new_notebook()
+        nb.cells = [nbformat.v4.new_code_cell(s) for s in sources]
+        nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
+        nbformat.write(nb, folder / name)
+        return folder / name
+
+    probe = ("import os, sys, json\n"
+             "print(json.dumps({'parent': os.getppid(), 'cwd': os.getcwd(), 'probe': os.environ.get('PROBE'),"
+             " 'sid': os.getsid(0) == os.getpid(), 'sum': sum(i * i for i in range(1000)),"
+             " 'numpy': float(__import__('numpy').linalg.norm([3.0, 4.0]))}))")
+
+    def probed(name, env=None):
+        path = notebook(name, probe)
+        saved = dict(os.environ)
+        os.environ.update(env or {})
+        try:
+            out = run_notebook(path, folder / ("out-" + path.name), kernel_name="python3")
+        finally:
+            os.environ.clear(); os.environ.update(saved)
+        return json.loads(out.cells[-1].outputs[0]["text"])
+
+    result = {"server": server}
+    result["served"] = probed("sub/served.ipynb", {"PROBE": "from the requester"})
+    result["other_env"] = probed("other.ipynb", {"OPENBLAS_CORETYPE": "Prescott"})
+
+    marker = folder / "exited"
+    path = notebook("atexit.ipynb", "import atexit\n"
+                    f"atexit.register(lambda: open({str(marker)!r}, 'w').write('ok'))")
+    run_notebook(path, folder / "out-atexit.ipynb", kernel_name="python3")
+    result["exit_handler_ran"] = marker.exists()
+
+    path = notebook("slow.ipynb", "import time\ntime.sleep(60)")
+    start = time.monotonic()
+    try:
+        run_notebook(path, folder / "out-slow.ipynb", kernel_name="python3", timeout=2)
+        result["timeout"] = "not raised"
+    except Exception as exc:
+        result["timeout"] = type(exc).__name__
+    result["timeout_s"] = time.monotonic() - start
+
+    async def orphan():
+        km = _patient_kernel_manager()(kernel_name="python3")
+        await km.start_kernel()
+        kc = km.client()
+        kc.start_channels()
+        await kc.wait_for_ready(timeout=60)
+        reply = await kc.execute_interactive("import os; print(os.getpid())", timeout=30,
+                                             output_hook=lambda m: pids.append(m["content"].get("text")))
+        kernel_pid = int([p for p in pids if p][0])
+        os.kill(km.provisioner.pid, signal.SIGKILL)  # the requester, as Jupyter kills a kernel
+        for _ in range(100):
+            try:
+                os.kill(kernel_pid, 0)
+            except ProcessLookupError:
+                return kernel_pid, True
+            time.sleep(0.05)
+        return kernel_pid, False
+    pids = []
+    result["orphan_pid"], result["orphan_gone"] = asyncio.run(orphan())
+    print("RESULT " + json.dumps(result))
+''')
+
+
+@pytest.fixture(scope="module")
+def served(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("served")
+    done = subprocess.run([sys.executable, "-Xfrozen_modules=off", "-m", "tricept_nb.pipeline.kernel", "--serve",
+                           "--", sys.executable, "-c", SERVED, str(folder)],
+                          capture_output=True, text=True, timeout=300,
+                          env={**__import__("os").environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"})
+    assert done.returncode == 0, done.stderr[-3000:]
+    line = [x for x in done.stdout.splitlines() if x.startswith("RESULT ")][-1]
+    return {**json.loads(line[len("RESULT "):]), "folder": folder}
+
+
+def test_a_served_kernel_is_forked_by_the_server_with_the_requesters_folder_and_environment(served):
+    run = served["served"]
+    assert run["parent"] == served["server"]
+    assert run["cwd"] == str(served["folder"] / "sub")
+    assert run["probe"] == "from the requester"
+    assert run["sid"]  # a session of its own, as Jupyter starts a kernel
+    assert run["sum"] == sum(i * i for i in range(1000)) and run["numpy"] == 5.0
+
+
+def test_a_request_from_another_numeric_environment_starts_its_own_kernel(served):
+    # OPENBLAS_CORETYPE acts when numpy is imported: the server's numpy was imported without it.
+    run = served["other_env"]
+    assert run["parent"] != served["server"]
+    assert run["numpy"] == 5.0
+
+
+def test_a_served_kernel_runs_its_exit_handlers(served):
+    assert served["exit_handler_ran"]
+
+
+def test_a_served_kernel_is_interrupted_at_the_timeout(served):
+    assert served["timeout"] in ("CellTimeoutError", "TimeoutError")
+    assert served["timeout_s"] < 30  # the interrupt reached it: no 60 s sleep, no wait for a kill
+
+
+def test_a_served_kernel_dies_with_its_requester(served):
+    assert served["orphan_gone"], f"kernel {served['orphan_pid']} outlived its requester"
+
+
+def test_serve_returns_the_commands_status_and_needs_a_command():
+    done = subprocess.run([sys.executable, "-m", "tricept_nb.pipeline.kernel", "--serve", "--", "sh", "-c", "exit 3"],
+                          capture_output=True, timeout=60)
+    assert done.returncode == 3
+    with pytest.raises(ValueError, match="no command"):
+        kernel.serve([])
