@@ -114,6 +114,14 @@ SERVED = textwrap.dedent(r'''
     run_notebook(path, folder / "out-atexit.ipynb", kernel_name="python3")
     result["exit_handler_ran"] = marker.exists()
 
+    # A child that ignores SIGTERM, as the resource trackers of multiprocessing and joblib do.
+    path = notebook("stubborn.ipynb", "import subprocess, sys\n"
+                    "child = subprocess.Popen([sys.executable, '-c', 'import signal, time; "
+                    "signal.signal(signal.SIGTERM, signal.SIG_IGN); time.sleep(120)'])")
+    start = time.monotonic()
+    run_notebook(path, folder / "out-stubborn.ipynb", kernel_name="python3")
+    result["stubborn_child_s"] = time.monotonic() - start
+
     path = notebook("slow.ipynb", "import time\ntime.sleep(60)")
     start = time.monotonic()
     try:
@@ -185,6 +193,44 @@ def test_a_served_kernel_is_interrupted_at_the_timeout(served):
 
 def test_a_served_kernel_dies_with_its_requester(served):
     assert served["orphan_gone"], f"kernel {served['orphan_pid']} outlived its requester"
+
+
+def test_a_kernel_with_a_child_that_ignores_sigterm_exits_at_once(served):
+    # ipykernel alone waits 29 s for such a child before it exits.
+    assert served["stubborn_child_s"] < 10
+
+
+END_CHILDREN = textwrap.dedent(r'''
+    import os, subprocess, sys, time
+    from tricept_nb.pipeline.kernel import end_children
+    stubborn = subprocess.Popen([sys.executable, "-c", "import signal, time; "
+                                 "signal.signal(signal.SIGTERM, signal.SIG_IGN); print(flush=True); time.sleep(120)"],
+                                stdout=subprocess.PIPE)
+    polite = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(120)"])
+    other_group = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(3)"], start_new_session=True)
+    stubborn.stdout.readline()  # its handler is in place
+    start = time.monotonic()
+    left = end_children(grace=0.2)
+    took = time.monotonic() - start
+    def reaped(p):  # neither running nor a zombie left to reap
+        try:
+            os.waitpid(p.pid, os.WNOHANG)
+        except ChildProcessError:
+            return True
+        return False
+    print(left, round(took, 2), [reaped(stubborn), reaped(polite)], other_group.poll() is None)
+    other_group.kill()
+''')
+
+
+def test_end_children_ends_and_reaps_the_group_and_leaves_other_groups():
+    done = subprocess.run([sys.executable, "-c", END_CHILDREN], capture_output=True, text=True, timeout=60,
+                          start_new_session=True)  # a group of its own: nothing of the test run's
+    assert done.returncode == 0, done.stderr
+    left, took, rest = done.stdout.strip().split(" ", 2)
+    assert left == "0"
+    assert float(took) < 2
+    assert rest == "[True, True] True"
 
 
 def test_serve_returns_the_commands_status_and_needs_a_command():

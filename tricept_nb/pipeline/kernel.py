@@ -31,6 +31,12 @@ that starts with one of :data:`IMPORT_ENVIRONMENT`: the numeric emulations, ``PY
 a refused request, or one without a server, starts the kernel in the requesting process as usual.
 A forked kernel ends as any process does (its threads joined, every exit handler run, its
 streams flushed) but without tearing down the server's modules (0.6-0.8 s of a core saved).
+
+**Child processes.** At shutdown ipykernel signals the kernel's child processes and polls for
+them for up to 29 s, counting dead ones it has not reaped; the resource trackers that a joblib
+sweep on several workers leaves ignore SIGTERM, so such a kernel (chapter 4's) waited 29 s
+before it exited. The kernel of :func:`kernel_app` ends and reaps them first
+(:func:`end_children`).
 """
 
 from __future__ import annotations
@@ -47,7 +53,8 @@ import tempfile
 import threading
 from pathlib import Path
 
-__all__ = ["kernel_app", "install", "serve", "main", "PRELOAD", "SERVER_ENV", "IMPORT_ENVIRONMENT"]
+__all__ = ["kernel_app", "end_children", "install", "serve", "main", "PRELOAD", "SERVER_ENV", "IMPORT_ENVIRONMENT",
+           "CHILD_GRACE_S"]
 
 #: The module the kernelspec runs.
 MODULE = "tricept_nb.pipeline.kernel"
@@ -76,16 +83,65 @@ PRELOAD = (
 
 _APP = []
 
+#: Seconds a child process of a kernel has, at shutdown, to end after SIGTERM before SIGKILL.
+CHILD_GRACE_S = 0.2
+
+
+def end_children(grace: float = CHILD_GRACE_S) -> int:
+    """End the processes in this process's group that descend from it, as ipykernel does at
+    shutdown (SIGTERM, then SIGKILL), and reap them; returns how many there were.
+
+    ipykernel 7.4 signals them and then polls for them for up to 29 s (SIGTERM, then SIGKILL,
+    each with sleeps of 0.01-10 s), counting the dead ones it does not reap: a process that
+    ignores SIGTERM, as the resource trackers of multiprocessing and joblib do, holds the kernel
+    29 s after every chapter that ran a sweep on several workers. Reaped here first, nothing is
+    left for it to wait on.
+    """
+    try:
+        import psutil
+    except ImportError:
+        return 0
+    group = os.getpgrp()
+    children = []
+    for child in psutil.Process().children(recursive=True):
+        try:
+            if os.getpgid(child.pid) == group:
+                children.append(child)
+        except OSError:
+            pass
+    for signum in (signal.SIGTERM, signal.SIGKILL):
+        for child in children:
+            try:
+                child.send_signal(signum)
+            except psutil.Error:
+                pass
+        _, children = psutil.wait_procs(children, timeout=grace)
+        if not children:
+            break
+    return len(children)
+
 
 def kernel_app():
     """ipykernel's ``IPKernelApp`` with a ``start`` that, when the main loop ends, stops and joins
-    the control and shell-channel threads before the interpreter's exit handlers run (the class is
+    the control and shell-channel threads before the interpreter's exit handlers run, and a
+    kernel whose shutdown ends its child processes with :func:`end_children` (the classes are
     made on first use: the requesting side of the server imports no ipykernel)."""
     if not _APP:
+        from ipykernel.ipkernel import IPythonKernel
         from ipykernel.kernelapp import IPKernelApp
+        from traitlets import Type
+
+        class Kernel(IPythonKernel):
+            """ipykernel's kernel; at shutdown its child processes are ended and reaped first."""
+
+            def do_shutdown(self, restart):
+                end_children()
+                return super().do_shutdown(restart)
 
         class KernelApp(IPKernelApp):
             """ipykernel's kernel application; its control and shell-channel threads end with its loop."""
+
+            kernel_class = Type(Kernel, klass="ipykernel.kernelbase.Kernel").tag(config=True)
 
             def start(self):
                 super().start()
