@@ -113,6 +113,11 @@ def test_cli_skips_a_run_from_the_same_inputs(tiny_notebook, tmp_path, capsys, m
     assert stamp.exists()
     assert main(args) == 0
     assert "unchanged: " in capsys.readouterr().out
+    # Another kernel server (make test starts one per run, on a new socket): still the same inputs.
+    monkeypatch.setenv("TRICEPT_KERNEL_SERVER", str(tmp_path / "no-server-here"))
+    assert main(args) == 0
+    assert "unchanged: " in capsys.readouterr().out
+    monkeypatch.delenv("TRICEPT_KERNEL_SERVER")
     # Another parameter value, an edited notebook, or a file the run wrote gone: executed again.
     assert main(args[:4] + ["4", "--skip-unchanged"]) == 0
     assert "unchanged" not in capsys.readouterr().out

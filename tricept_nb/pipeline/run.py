@@ -10,7 +10,8 @@ longer than ``--timeout`` seconds (default 1800), with one line naming the cell 
 
 ``--skip-unchanged`` does not execute the notebook again when OUTPUT holds a successful run
 from the same inputs: the notebook, every module of the package, ``environment.txt`` and
-``pyproject.toml``, the Python version, the ``TRICEPT_*`` environment variables, the kernel
+``pyproject.toml``, the Python version, the ``TRICEPT_*`` environment variables (but the kernel
+server's socket), the kernel
 and the parameters, and the figures and data files that run wrote, still as it wrote them.
 Their hash is kept beside OUTPUT (``OUTPUT.inputs.json``). A notebook's outputs are a function of
 these inputs (the chapters are deterministic, and ``make test`` checks the committed outputs
@@ -65,7 +66,10 @@ def _inputs_key(notebook: Path, params: dict, kernel: str | None) -> str:
         h.update(_sha256(path).encode())
     from .cache import numeric_environment
 
-    env = sorted((k, v) for k, v in os.environ.items() if k.startswith("TRICEPT_"))
+    from .kernel import SERVER_ENV
+
+    # The kernel server's socket is where kernels come from, not what they compute.
+    env = sorted((k, v) for k, v in os.environ.items() if k.startswith("TRICEPT_") and k != SERVER_ENV)
     env += sorted(numeric_environment().items())
     h.update(repr((sys.version, env, kernel, sorted(params.items(), key=repr))).encode())
     return h.hexdigest()
