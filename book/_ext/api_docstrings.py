@@ -16,7 +16,11 @@ from docutils import nodes
 
 _CODE = re.compile(r"(`[^`]*`+)")  # literals, roles' targets, links: left alone
 _PIPES = re.compile(r"\|(?=\S)([^|\n]*?\S)\|")
-_LITERAL_THEN_CHAR = re.compile(r"(``[^`]+``)(?=[^\s\-.,:;!?\\/'\")\]}>`])")
+# A whole inline literal, as reStructuredText finds one (its start-string after a space, an
+# opening bracket or quote, or the line's start, and followed by a non-space; its end-string
+# after a non-space): not the gap between two literals, which reads as one from the first
+# literal's end-string to the next one's start-string.
+_LITERAL_THEN_CHAR = re.compile(r"(?<![^\s(\[{<'\"\-/:])(``(?=\S)[^`]*[^`\s]``)(?=[^\s\-.,:;!?\\/'\")\]}>`])")
 
 
 def _escape(line: str) -> str:
