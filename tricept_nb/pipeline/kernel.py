@@ -45,6 +45,7 @@ import atexit
 import json
 import os
 import select
+import shutil
 import signal
 import socket
 import subprocess
@@ -323,8 +324,9 @@ def _fork_kernel(conn: socket.socket, lines: _Lines, request: dict, listener: so
     listener.close()
     for other in others:
         other.close()
-    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGCHLD):
-        signal.signal(signum, signal.default_int_handler if signum == signal.SIGINT else signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    for signum in (signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGCHLD):
+        signal.signal(signum, signal.SIG_DFL)
     for target, fd in enumerate(lines.fds):
         os.dup2(fd, target)
         os.close(fd)
@@ -421,11 +423,7 @@ def serve(command: list[str]) -> int:
                     pass
                 conn.close()
             listener.close()
-            for path in (address, folder):
-                try:
-                    os.rmdir(path) if path == folder else os.unlink(path)
-                except OSError:
-                    pass
+            shutil.rmtree(folder, ignore_errors=True)  # it holds the socket alone
     return proc.wait()
 
 
