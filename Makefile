@@ -39,22 +39,37 @@ end = @date +%s.%N > $(PHASES)/$(1).end
 
 install: $(STAMP)
 
-# The venv's own pip (23.2 with Python 3.11) resolves environment.txt in twice the time of a
-# current one, so the venv gets this pip first. pip would byte-compile all 12 400 files it
-# installs (77 s on one core; compileall on two cores, 16 s); nothing is compiled at install: a
-# module is compiled when it is first imported and its bytecode kept (PYTHONDONTWRITEBYTECODE is
-# unset for every command of this Makefile, above), so that only the modules that run, about
-# 3 500, are compiled, once.
-# The editable install runs with -qq: pip 26 passes on setuptools' warning that it is editable.
+# uv (pinned, from the same registry as the rest) installs environment.txt: it resolves, fetches
+# and unpacks the 1.2 GB in parallel, in about 4 s on two cores where pip 26 takes 25 s (the
+# venv's pip 23.2, twice that). It also brings the venv a current pip, for the wheel test and for
+# anyone who uses pip there. It reads no pip.conf: where only pip's configuration reaches the
+# packages (a private mirror), make install INSTALLER=pip installs with pip as before. Neither
+# byte-compiles at install (pip would compile all 12 400 files, 77 s on one core): a module is
+# compiled when it is first imported and its bytecode kept (PYTHONDONTWRITEBYTECODE is unset for
+# every command of this Makefile, above), so that only the modules that run, about 3 500, are
+# compiled, once.
+UV_VERSION := 0.13.15
 PIP_VERSION := 26.3.1
+INSTALLER ?= uv
 PIP_INSTALL = $(BIN)/python -m pip install --quiet --disable-pip-version-check --no-compile
+ifeq ($(INSTALLER),pip)
+INSTALL = $(PIP_INSTALL)
+else
+INSTALL = $(BIN)/uv pip install --quiet --python $(BIN)/python
+endif
+# The venv is made without pip (ensurepip's pip and setuptools take 4 s, compiled); uv comes from
+# the pip of the Python that made the venv where it has one, else from a pip put into the venv.
+VENV_PIP = { $(BIN)/python -m pip --version >/dev/null 2>&1 || $(BIN)/python -m ensurepip --default-pip >/dev/null; }
+GET_UV = $(PYTHON) -m pip --python $(BIN)/python install --quiet --disable-pip-version-check --no-compile uv==$(UV_VERSION) \
+  || { $(VENV_PIP) && $(PIP_INSTALL) uv==$(UV_VERSION); }
 $(STAMP): environment.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -c '' 2>/dev/null || { echo "need python3.13, 3.12 or 3.11 on PATH (or make PYTHON=...)"; exit 1; }
+	@case "$(INSTALLER)" in uv|pip) ;; *) echo "INSTALLER=$(INSTALLER): must be uv or pip"; exit 1;; esac
 	$(call begin,install)
-	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(PIP_INSTALL) pip==$(PIP_VERSION)
-	$(PIP_INSTALL) -r environment.txt -c constraints.txt
-	$(PIP_INSTALL) --quiet --no-deps --no-build-isolation -e .
+	test -x $(BIN)/python || $(PYTHON) -m venv --without-pip $(VENV)
+	$(if $(filter pip,$(INSTALLER)),$(VENV_PIP) && $(PIP_INSTALL) pip==$(PIP_VERSION),$(GET_UV))
+	$(INSTALL) pip==$(PIP_VERSION) -r environment.txt -c constraints.txt
+	$(INSTALL) $(if $(filter pip,$(INSTALLER)),--quiet) --no-deps --no-build-isolation -e .
 	$(BIN)/python -m tricept_nb.pipeline.kernel --install >/dev/null
 	touch $(STAMP)
 	$(call end,install)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+import tempfile
 import textwrap
 
 import pytest
@@ -53,8 +54,12 @@ def test_a_thread_already_ended_is_left_alone(monkeypatch):
     assert log == ["loop ended"]
 
 
-def test_install_writes_ipykernels_spec_with_this_module(tmp_path):
-    folder = kernel.install(prefix=str(tmp_path), name="python3", display_name="Python 3 (test)")
+def test_install_writes_ipykernels_spec_with_this_module(tmp_path, monkeypatch):
+    scratch = tmp_path / "tmp"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
+    folder = kernel.install(prefix=str(tmp_path / "prefix"), name="python3", display_name="Python 3 (test)")
+    assert not any(scratch.iterdir()), "the staged kernelspec is left in the temporary folder"
     spec = json.loads((folder / "kernel.json").read_text())
     assert spec["argv"] == [sys.executable, "-Xfrozen_modules=off", "-m", "tricept_nb.pipeline.kernel",
                             "-f", "{connection_file}"]

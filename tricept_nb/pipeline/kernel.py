@@ -159,15 +159,20 @@ def install(prefix: str = sys.prefix, name: str = "python3",
             display_name: str = "Python 3 (tricept-nb)") -> Path:
     """Install ipykernel's kernelspec ``name`` under ``prefix`` with this module as its command in
     place of ``ipykernel_launcher``; returns its folder."""
-    from ipykernel.kernelspec import install as ipykernel_install
+    from ipykernel.kernelspec import write_kernel_spec
+    from jupyter_client.kernelspec import KernelSpecManager
 
-    folder = Path(ipykernel_install(prefix=prefix, kernel_name=name, display_name=display_name))
-    spec = json.loads((folder / "kernel.json").read_text())
-    spec["argv"] = [MODULE if arg == "ipykernel_launcher" else arg for arg in spec["argv"]]
-    if MODULE not in spec["argv"]:
-        raise RuntimeError(f"ipykernel's kernelspec runs {spec['argv']}, not ipykernel_launcher")
-    (folder / "kernel.json").write_text(json.dumps(spec, indent=1) + "\n")
-    return folder
+    # As ipykernel's own install (without debugpy's frozen-module warning), staged in a folder
+    # that is removed afterwards (ipykernel's install leaves its empty temporary folder behind).
+    with tempfile.TemporaryDirectory() as stage:
+        staged = Path(write_kernel_spec(Path(stage) / name, overrides={"display_name": display_name},
+                                        python_arguments=["-Xfrozen_modules=off"]))
+        spec = json.loads((staged / "kernel.json").read_text())
+        spec["argv"] = [MODULE if arg == "ipykernel_launcher" else arg for arg in spec["argv"]]
+        if MODULE not in spec["argv"]:
+            raise RuntimeError(f"ipykernel's kernelspec runs {spec['argv']}, not ipykernel_launcher")
+        (staged / "kernel.json").write_text(json.dumps(spec, indent=1) + "\n")
+        return Path(KernelSpecManager().install_kernel_spec(str(staged), kernel_name=name, prefix=prefix))
 
 
 # ---------------------------------------------------------------------------------------------
