@@ -8,6 +8,7 @@ imports another module's private names or reads private attributes of another mo
 from __future__ import annotations
 
 import ast
+import functools
 from pathlib import Path
 
 #: Layer of each top-level module or subpackage of ``tricept_nb``. Two subpackages on the same
@@ -45,12 +46,21 @@ def _resolve(name: str, is_package: bool, node: ast.ImportFrom) -> str:
     return ".".join(base + ([node.module] if node.module else []))
 
 
+@functools.lru_cache(maxsize=None)
+def _nodes(source: str) -> tuple[ast.AST, ...]:
+    # The imports and the reads of private attributes in a module's source, in ast.walk's order:
+    # each source is parsed and walked once (the planted-breach tests check copies of the whole
+    # package that differ in one file).
+    return tuple(node for node in ast.walk(ast.parse(source))
+                 if isinstance(node, (ast.Import, ast.ImportFrom))
+                 or (isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__")))
+
+
 def imports(name: str, path: Path, known: dict) -> list[tuple[str, int, str | None]]:
     """(imported module, line, imported name or None) for every import of the package's own
     modules in ``path``, at any depth (function-level imports count)."""
-    tree = ast.parse(path.read_text())
     out = []
-    for node in ast.walk(tree):
+    for node in _nodes(path.read_text()):
         if isinstance(node, ast.ImportFrom):
             target = _resolve(name, path.name == "__init__.py", node)
             if not target.startswith("tricept_nb"):
@@ -108,15 +118,15 @@ def violations(package: Path) -> list[str]:
                 problems.append(f"{name}:{line}: imports the private name {what} from {module}")
             if what is None:
                 imported_modules[target.rpartition(".")[2]] = target
-        tree = ast.parse(path.read_text())
-        for node in ast.walk(tree):
+        nodes = _nodes(path.read_text())
+        for node in nodes:
             if isinstance(node, ast.ImportFrom):
                 for alias in node.names:
                     full = f"{_resolve(name, path.name == '__init__.py', node)}.{alias.name}"
                     if full in known:
                         imported_modules[alias.asname or alias.name] = full
-        for node in ast.walk(tree):
-            if isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__"):
+        for node in nodes:
+            if isinstance(node, ast.Attribute):
                 base = ast.unparse(node.value)
                 if base in _OWN:
                     continue
