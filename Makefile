@@ -34,6 +34,10 @@ export RERUN
 PHASES := $(BUILD)/phases
 begin = @mkdir -p $(PHASES) && date +%s.%N > $(PHASES)/$(1).start
 end = @date +%s.%N > $(PHASES)/$(1).end
+# $(call cpu,start) and $(call cpu,end): the CPU counters of the whole machine (/proc/stat's first
+# line, where there is one) when make test starts and ends; the table reports the core-seconds
+# busy, idle and stolen by a virtual machine's host between them.
+cpu = @head -1 /proc/stat > $(PHASES)/test.cpu.$(1) 2>/dev/null || true
 
 .PHONY: install test test-steps test-unit test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
@@ -148,9 +152,12 @@ ONCE = $(BIN)/python tests/once.py
 test:
 	@rm -rf $(PHASES)
 	$(call begin,test)
+	$(call cpu,start)
 	@$(MAKE) --no-print-directory install
-	@$(KERNEL_SERVER) $(MAKE) --no-print-directory -j2 test-steps || { $(BIN)/python -S tests/phases.py; exit 1; }
+	@$(KERNEL_SERVER) $(MAKE) --no-print-directory -j2 test-steps || { head -1 /proc/stat > $(PHASES)/test.cpu.end 2>/dev/null; \
+	  $(BIN)/python -S tests/phases.py; exit 1; }
 	$(call end,test)
+	$(call cpu,end)
 	@$(BIN)/python -S tests/phases.py
 	@echo "make test: all checks passed"
 	@test -n "$(CHROMIUM)" || echo "make test: but the browser checks of the book were SKIPPED (no Chromium)"

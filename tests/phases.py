@@ -8,10 +8,17 @@ when it starts. A phase with a start but no end failed or was cut short. The tab
 phases in the order they started, with their start and end in seconds from the first start, so
 a slow step, and which steps ran beside which, shows itself. Standard library only: it runs in
 a few tens of milliseconds and changes nothing.
+
+Where the Makefile could read ``/proc/stat`` (Linux), FOLDER also holds ``test.cpu.start`` and
+``test.cpu.end``, the machine's CPU counters when make test started and ended, and a line under
+the table gives the core-seconds between them: busy, idle, and stolen (the time a virtual
+machine's host gave its cores to other machines). A run that is slow with much stolen time, or
+with the same work taking more busy time than before, was slowed by the machine, not by a step.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -78,12 +85,49 @@ def table(phases: dict[str, tuple[float, float | None]]) -> str:
     return "\n".join(lines)
 
 
+#: Fields of /proc/stat's ``cpu`` line, in its order (USER_HZ ticks).
+CPU_FIELDS = ("user", "nice", "system", "idle", "iowait", "irq", "softirq", "steal")
+
+
+def read_cpu(path: Path) -> dict[str, int] | None:
+    """The counters of a saved ``/proc/stat`` ``cpu`` line, or None if there is none."""
+    try:
+        parts = path.read_text().split()
+    except OSError:
+        return None
+    if len(parts) < 1 + len(CPU_FIELDS) or parts[0] != "cpu":
+        return None
+    try:
+        return dict(zip(CPU_FIELDS, map(int, parts[1:1 + len(CPU_FIELDS)]), strict=True))
+    except ValueError:
+        return None
+
+
+def cpu_summary(start: dict[str, int], end: dict[str, int], hz: float = 100.0) -> str:
+    """Core-seconds busy, idle and stolen from ``start`` to ``end`` (``read_cpu``'s counters, in
+    ticks of ``1/hz`` s)."""
+    d = {k: (end[k] - start[k]) / hz for k in CPU_FIELDS}
+    busy = d["user"] + d["nice"] + d["system"] + d["irq"] + d["softirq"]
+    idle = d["idle"] + d["iowait"]
+    total = busy + idle + d["steal"]
+    if total <= 0:
+        return ""
+    return (f"CPU while it ran (all cores): {busy:.0f} core-s busy, {idle:.0f} idle, {d['steal']:.0f} stolen by "
+            f"the host ({100 * d['steal'] / total:.0f} % of the cores' time)")
+
+
 def main(argv: list[str]) -> int:
     folder = Path(argv[0]) if argv else Path(__file__).resolve().parents[1] / "build" / "phases"
     text = table(read_phases(folder))
     if text:
         print("make test: its phases (wall-clock seconds)")
         print(text)
+        start, end = read_cpu(folder / "test.cpu.start"), read_cpu(folder / "test.cpu.end")
+        if start and end:
+            hz = os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100
+            line = cpu_summary(start, end, float(hz))
+            if line:
+                print(line)
     return 0
 
 
