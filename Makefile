@@ -63,6 +63,8 @@ INSTALL = $(BIN)/uv pip install --quiet --python $(BIN)/python
 endif
 # The venv is made without pip (ensurepip's pip and setuptools take 4 s, compiled); uv comes from
 # the pip of the Python that made the venv where it has one, else from a pip put into the venv.
+# pip's editable install gets a second --quiet: pip 26 passes on setuptools' warning that it is
+# editable.
 VENV_PIP = { $(BIN)/python -m pip --version >/dev/null 2>&1 || $(BIN)/python -m ensurepip --default-pip >/dev/null; }
 GET_UV = $(PYTHON) -m pip --python $(BIN)/python install --quiet --disable-pip-version-check --no-compile uv==$(UV_VERSION) \
   || { $(VENV_PIP) && $(PIP_INSTALL) uv==$(UV_VERSION); }
