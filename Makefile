@@ -37,7 +37,8 @@ end = @date +%s.%N > $(PHASES)/$(1).end
 # $(call cpu,start) and $(call cpu,end): the CPU counters of the whole machine (/proc/stat's first
 # line, where there is one) when make test starts and ends; the table reports the core-seconds
 # busy, idle and stolen by a virtual machine's host between them.
-cpu = @head -1 /proc/stat > $(PHASES)/test.cpu.$(1) 2>/dev/null || true
+cpu_line = head -1 /proc/stat > $(PHASES)/test.cpu.$(1) 2>/dev/null || true
+cpu = @$(call cpu_line,$(1))
 
 .PHONY: install test test-steps test-unit test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
@@ -156,8 +157,7 @@ test:
 	$(call begin,test)
 	$(call cpu,start)
 	@$(MAKE) --no-print-directory install
-	@$(KERNEL_SERVER) $(MAKE) --no-print-directory -j2 test-steps || { head -1 /proc/stat > $(PHASES)/test.cpu.end 2>/dev/null; \
-	  $(BIN)/python -S tests/phases.py; exit 1; }
+	@$(KERNEL_SERVER) $(MAKE) --no-print-directory -j2 test-steps || { $(call cpu_line,end); $(BIN)/python -S tests/phases.py; exit 1; }
 	$(call end,test)
 	$(call cpu,end)
 	@$(BIN)/python -S tests/phases.py

@@ -95,7 +95,6 @@ def violations(package: Path) -> list[str]:
         if unit not in LAYERS:
             problems.append(f"{name}: not in any layer (add it to LAYERS)")
             continue
-        imported_modules = {}
         for target, line, what in imports(name, path, known):
             module = target if target in known else target.rpartition(".")[0]
             if module not in known:
@@ -116,16 +115,7 @@ def violations(package: Path) -> list[str]:
                     problems.append(f"{name}:{line}: imports the private module {module} of another subpackage")
             if what is not None and what.startswith("_") and module != name:
                 problems.append(f"{name}:{line}: imports the private name {what} from {module}")
-            if what is None:
-                imported_modules[target.rpartition(".")[2]] = target
-        nodes = _nodes(path.read_text())
-        for node in nodes:
-            if isinstance(node, ast.ImportFrom):
-                for alias in node.names:
-                    full = f"{_resolve(name, path.name == '__init__.py', node)}.{alias.name}"
-                    if full in known:
-                        imported_modules[alias.asname or alias.name] = full
-        for node in nodes:
+        for node in _nodes(path.read_text()):
             if isinstance(node, ast.Attribute):
                 base = ast.unparse(node.value)
                 if base in _OWN:

@@ -10,10 +10,9 @@ longer than ``--timeout`` seconds (default 1800), with one line naming the cell 
 
 ``--skip-unchanged`` does not execute the notebook again when OUTPUT holds a successful run
 from the same inputs: the notebook, every module of the package, ``environment.txt`` and
-``pyproject.toml``, the Python version, the ``TRICEPT_*`` environment variables (but the kernel
-server's socket), the kernel
-and the parameters, and the figures and data files that run wrote, still as it wrote them.
-Their hash is kept beside OUTPUT (``OUTPUT.inputs.json``). A notebook's outputs are a function of
+``pyproject.toml``, the Python version, the ``TRICEPT_*`` environment variables (except the
+kernel server's socket), the kernel and the parameters, and the figures and data files that run
+wrote, still as it wrote them. Their hash is kept beside OUTPUT (``OUTPUT.inputs.json``). A notebook's outputs are a function of
 these inputs (the chapters are deterministic, and ``make test`` checks the committed outputs
 against them), so an identical run proves nothing new.
 """
@@ -65,7 +64,6 @@ def _inputs_key(notebook: Path, params: dict, kernel: str | None) -> str:
         h.update(str(path.relative_to(ROOT) if path.is_relative_to(ROOT) else path).encode())
         h.update(_sha256(path).encode())
     from .cache import numeric_environment
-
     from .kernel import SERVER_ENV
 
     # The kernel server's socket is where kernels come from, not what they compute.
