@@ -109,20 +109,82 @@ def test_deflation_rounds_the_product_before_subtracting():
     # MATLAB's ``P - wj * a``: the product is rounded, then subtracted. A copy of the picked
     # column then deflates to rounding noise, not (as a fused multiply-add gives) to an exact
     # multiple of the picked column, whose score would equal the pick's and win again.
-    from tricept_nb.nets.rbf import _deflate
+    from tricept_nb.nets import rbf
 
     rng = np.random.default_rng(3)
-    p = np.asfortranarray(rng.uniform(0.1, 1.0, (300, 6)))
+    p = rng.uniform(0.1, 1.0, (300, 6))
     p[:, 4] = p[:, 1]
     w = p[:, 1].copy()
     t = rng.normal(size=(300, 2))
     literal = p - np.outer(w, (w @ p) / (w @ w))
-    _deflate(p, w, np.ones(300), t)
-    assert_allclose(p, literal, rtol=0, atol=1e-15)
-    copy = p[:, 4]
-    assert np.any(copy != 0)
+    panels = rbf._panelled(p)
+    rbf._sweep(panels, w, np.ones(300), t, 6)
+    deflated = np.column_stack([rbf._column(panels, j) for j in range(6)])
+    assert_allclose(deflated, literal, rtol=0, atol=1e-15)
+    # The copy is noise of a few units in the last place: not 0, and not a multiple of w (an
+    # exact multiple, w (1 − a) as one rounding gives it, has a cosine with w of 1 to within
+    # 1e-15; this one's differs from 1 by about 1e-3).
+    copy = deflated[:, 4]
+    assert np.any(copy != 0) and np.max(np.abs(copy)) < 1e-14
+    assert np.ptp(copy / w) > 0
     cosine = abs(copy @ w) / np.sqrt((copy @ copy) * (w @ w))
-    assert cosine < 0.99
+    assert cosine < 1 - 1e-6
+
+
+def _deflated_in_python(p, w, weight, t):
+    # designrb's deflation of every column of p against w (None: none) and the statistics of
+    # the result, PP_j = Σ_i weight_i P_ij² and (Pᵀd)_js = Σ_i P_ij t_is, in Python floats:
+    # every sum over the rows in row order, every product rounded before it is added or
+    # subtracted; wᵀw alone is numpy's (pairwise) sum of the products.
+    p, weight, t = p.tolist(), weight.tolist(), t.tolist()
+    rows, cols, outs = range(len(p)), range(len(p[0])), range(len(t[0]))
+    out = [row[:] for row in p]
+    if w is not None:
+        ww = float(np.sum(w * (np.array(weight) * w)))
+        w = w.tolist()
+        for j in cols:
+            total = 0.0
+            for i in rows:
+                total += (weight[i] * w[i]) * p[i][j]
+            a = total / ww
+            for i in rows:
+                out[i][j] = p[i][j] - w[i] * a
+    pp, pd = [], []
+    for j in cols:
+        q, d = 0.0, [0.0 for _ in outs]
+        for i in rows:
+            q += (out[i][j] * out[i][j]) * weight[i]
+            for s in outs:
+                d[s] += out[i][j] * t[i][s]
+        pp.append(q)
+        pd.append(d)
+    return np.array(out), np.array(pp), np.array(pd)
+
+
+def test_the_deflation_is_row_order_sums_of_rounded_operations():
+    # The compiled deflation gives, to the bit, the plain loops above: no fused multiply-add
+    # and no reassociated sum, on any CPU (two panels, the second partly padding, and a
+    # weight per distinct row as a dwelling trajectory gives).
+    from tricept_nb.nets import rbf
+
+    rng = np.random.default_rng(11)
+    p = rng.uniform(0.0, 1.0, (57, 45))
+    p[:, 30] = p[:, 7]
+    w = p[:, 7].copy()
+    weight = rng.integers(1, 5, 57).astype(float)
+    t = rng.normal(size=(57, 3))
+    panels = rbf._panelled(p)
+    pp, pd_ = rbf._sweep(panels, w, weight, t, 45)
+    deflated = np.column_stack([rbf._column(panels, j) for j in range(45)])
+    ref_p, ref_pp, ref_pd = _deflated_in_python(p, w, weight, t)
+    assert deflated.tobytes() == ref_p.tobytes()
+    assert pp.tobytes() == ref_pp.tobytes() and np.ascontiguousarray(pd_).tobytes() == ref_pd.tobytes()
+    # Without a column to deflate against: the statistics of p as it is, and p unchanged.
+    panels = rbf._panelled(p)
+    pp, pd_ = rbf._sweep(panels, None, weight, t, 45)
+    _, ref_pp, ref_pd = _deflated_in_python(p, None, weight, t)
+    assert pp.tobytes() == ref_pp.tobytes() and np.ascontiguousarray(pd_).tobytes() == ref_pd.tobytes()
+    assert np.column_stack([rbf._column(panels, j) for j in range(45)]).tobytes() == p.tobytes()
 
 
 def test_keeps_improving_on_the_papers_dwelling_data():
@@ -262,18 +324,18 @@ def _fitted_bits(m) -> tuple:
 
 
 @pytest.mark.parametrize("selection", ["toolbox", "stable"])
-def test_the_deflations_block_width_changes_no_bit(selection, monkeypatch):
+def test_the_panel_width_changes_no_bit(selection, monkeypatch):
     # Dwelling data, where rounding decides the picks: 150 distinct candidates, so the last
-    # block of every width is a partial one. Every width the deflation may take gives the same
-    # picks, scores, MSEs and output layers, to the bit.
+    # panel of every width is partly padding. Every width the candidate matrix may be held in
+    # gives the same picks, scores, MSEs and output layers, to the bit.
     from tricept_nb.nets import rbf
 
     x, y = _well_conditioned(5, 150)
     reps = np.random.default_rng(5).integers(1, 4, len(x))
     x, y = np.repeat(x, reps, axis=0), np.repeat(y, reps, axis=0)
     bits = {}
-    for width in rbf._BLOCK_WIDTHS:
-        monkeypatch.setattr(rbf, "_BLOCK_WIDTHS", (width,))
+    for width in (8, 16, 32, 64):
+        monkeypatch.setattr(rbf, "_PANEL", width)
         bits[width] = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=40, selection=selection).fit(x, y))
     assert len(set(bits.values())) == 1
 

@@ -271,7 +271,7 @@ class NewRBRegressor(MultiOutputRegressor):
                 stop = "no_candidate"
                 break
             copies[pick] -= 1
-            w = p[:, pick].copy()
+            w = _column(p, pick)
             if stable:
                 for _ in range(2):
                     w -= basis @ (basis.T @ (weight * w))
@@ -301,7 +301,7 @@ class NewRBRegressor(MultiOutputRegressor):
             # The remaining candidates deflated against the new neuron, for the next pick (none
             # after the last).
             if step < n_steps - 1:
-                pp, pd_ = _deflate(p, w, weight, t_sum)
+                pp, pd_ = _sweep(p, w, weight, t_sum, len(rows))
         if not used:
             raise ValueError("no candidate centre explains any of the targets (all scores are 0): "
                              "are the targets all zero?")
@@ -336,13 +336,12 @@ class NewRBRegressor(MultiOutputRegressor):
             yield None if solved is None else self._output(a[:, :k] @ solved[0] + solved[1])
 
 
-#: Candidate columns per pass of the deflation: a block of P and its buffer stay in a core's L2
-#: cache between the steps of the pass. On 4818 rows 8 columns take a quarter less time than 32.
-#: The BLAS sums each column on its own but handles a few trailing columns of a call apart, so
-#: the widths are multiples of 8 that divide 32: the columns fall into the same groups whatever
-#: the width, and the result is the same to the bit (tests/nets/test_rbf.py checks it).
-_BLOCK_WIDTHS = (32, 16, 8)
-_BLOCK_ELEMENTS = 40_000
+#: Candidate columns per panel of the candidate matrix P, which is held as panels of this many
+#: columns, each panel row-major and contiguous (for 1 687 rows, 430 kB: in a core's L2 cache
+#: while the deflation passes over it twice), so that the compiled loops run along a row of a
+#: panel in vector registers. Each column's sums run over the rows in row order whatever the
+#: width, so the width changes no bit (tests/nets/test_rbf.py checks it).
+_PANEL = 32
 
 
 def _solved(design: np.ndarray, t: np.ndarray, solver: str) -> tuple[np.ndarray, np.ndarray, int, float]:
@@ -358,48 +357,103 @@ _LAST_CANDIDATES: list = []
 
 def _candidates(rows: np.ndarray, spread: float, weight: np.ndarray, t_sum: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    # The radbas design of every candidate centre at every distinct row (Fortran order: a
-    # candidate's column is contiguous) and its column statistics, as a fresh copy.
+    # The radbas design of every candidate centre at every distinct row, panelled
+    # (:func:`_panelled`), and its column statistics, as a fresh copy.
     key = hashlib.sha256(b"".join(np.ascontiguousarray(a).tobytes() for a in (rows, weight, t_sum))
-                         + repr((rows.shape, t_sum.shape, float(spread))).encode()).digest()
+                         + repr((rows.shape, t_sum.shape, float(spread), _PANEL)).encode()).digest()
     if not _LAST_CANDIDATES or _LAST_CANDIDATES[0] != key:
-        p = np.asfortranarray(radbas_design(rows, rows, spread))
-        _LAST_CANDIDATES[:] = [key, p, *_column_stats(p, weight, t_sum)]
+        p = _panelled(radbas_design(rows, rows, spread))
+        _LAST_CANDIDATES[:] = [key, p, *_sweep(p, None, weight, t_sum, len(rows))]
     _, p, pp, pd_ = _LAST_CANDIDATES
-    return np.array(p, order="F"), pp.copy(), pd_.copy()
+    return p.copy(), pp.copy(), pd_.copy()
 
 
-def _column_stats(p: np.ndarray, weight: np.ndarray, t_sum: np.ndarray, squares: np.ndarray | None = None
-                  ) -> tuple[np.ndarray, np.ndarray]:
-    # PP_j = Σ_i P_ij² and (Pᵀd)_js = Σ_i P_ij t_is over all rows, from the distinct rows;
-    # ``squares``: a buffer of p's shape for P², if one is at hand.
-    return np.multiply(p, p, out=squares).T @ weight, p.T @ t_sum
+def _panelled(p: np.ndarray) -> np.ndarray:
+    # (n_rows, n) -> (n_panels, n_rows, _PANEL): column j is column j % _PANEL of panel
+    # j // _PANEL; the last panel is padded with zero columns (their statistics are cut off).
+    n_rows, n = p.shape
+    n_panels = -(-n // _PANEL)
+    padded = np.zeros((n_rows, n_panels * _PANEL))
+    padded[:, :n] = p
+    return np.ascontiguousarray(padded.reshape(n_rows, n_panels, _PANEL).transpose(1, 0, 2))
 
 
-def _deflate(p: np.ndarray, w: np.ndarray, weight: np.ndarray, t_sum: np.ndarray
-             ) -> tuple[np.ndarray, np.ndarray]:
-    # designrb: P ← P − w (wᵀP)/(wᵀw), in place, block by block, and the new PP and Pᵀd
-    # from the same pass over the block.
-    ww = w @ (weight * w)
-    wm = weight * w
-    n = p.shape[1]
-    width = _block_width(p.shape[0])
-    pp = np.empty(n)
-    pd_ = np.empty((n, t_sum.shape[1]))
-    product = np.empty((p.shape[0], min(width, n)), order="F")
-    for lo in range(0, n, width):
-        block = p[:, lo:lo + width]
-        a = (wm @ block) / ww
-        # MATLAB's ``P - wj * a`` forms the product, rounded, then subtracts. A fused
-        # multiply-add (BLAS dger) rounds once instead: a copy of the picked column then
-        # deflates to an exact multiple of it, keeps its score and is picked again and again.
-        wa = product[:, :block.shape[1]]
-        np.multiply(w[:, np.newaxis], a[np.newaxis, :], out=wa)
-        np.subtract(block, wa, out=block)
-        pp[lo:lo + width], pd_[lo:lo + width] = _column_stats(block, weight, t_sum, squares=wa)
-    return pp, pd_
+def _column(p: np.ndarray, j: int) -> np.ndarray:
+    # Column j of the panelled matrix, contiguous.
+    return p[j // _PANEL, :, j % _PANEL].copy()
 
 
-def _block_width(n_rows: int) -> int:
-    # The widest of _BLOCK_WIDTHS whose block holds at most _BLOCK_ELEMENTS entries of P.
-    return next((w for w in _BLOCK_WIDTHS if w * n_rows <= _BLOCK_ELEMENTS), _BLOCK_WIDTHS[-1])
+def _sweep(p: np.ndarray, w: np.ndarray | None, weight: np.ndarray, t_sum: np.ndarray, n_columns: int
+           ) -> tuple[np.ndarray, np.ndarray]:
+    # designrb's deflation P ← P − w (wᵀP)/(wᵀw) of the panelled P against w, in place (w None:
+    # no deflation), and from the same pass the statistics of its first n_columns columns,
+    # PP_j = Σ_i weight_i P_ij² and (Pᵀd)_js = Σ_i P_ij t_is over all rows, from the distinct
+    # rows. The sums over the rows run in row order, one rounded operation at a time, in
+    # compiled loops (_sweep_loops); wᵀw is numpy's pairwise sum. No BLAS, no fused multiply-add,
+    # no reassociation: the bits depend on the rows and their order, not on the BLAS kernel or
+    # the CPU's vector units.
+    # - wᵀw and wᵀP_j are summed in two different orders, as MATLAB's ``wj'*wj`` and ``wj'*P``
+    #   are two BLAS routines: a copy of the picked column deflates to rounding noise (a_j is 1
+    #   only to within rounding), not to an exact 0, as in the toolbox as run.
+    # - MATLAB's ``P - wj * a`` forms the product, rounded, then subtracts; so do the loops. A
+    #   fused multiply-add (BLAS dger) rounds once instead: a copy of the picked column then
+    #   deflates to an exact multiple of it, keeps its score and is picked again and again.
+    n_panels, n_rows, width = p.shape
+    n_out = t_sum.shape[1]
+    pp, pd_ = np.empty(n_panels * width), np.empty((n_panels, n_out, width))
+    weight = np.ascontiguousarray(weight, dtype=float)
+    deflate = w is not None
+    w = np.ascontiguousarray(w if deflate else np.zeros(n_rows), dtype=float)
+    ww = float(np.sum(w * (weight * w))) if deflate else 1.0
+    _sweep_compiled()(p, w, ww, deflate, weight, np.ascontiguousarray(t_sum, dtype=float), pp, pd_,
+                      np.empty(n_panels * width))
+    return pp[:n_columns], pd_.transpose(0, 2, 1).reshape(-1, n_out)[:n_columns]
+
+
+_COMPILED: list = []
+
+
+def _sweep_compiled():
+    # _sweep_loops compiled by numba on first use (its machine code cached beside this module).
+    if not _COMPILED:
+        from numba import njit
+
+        _COMPILED.append(njit(cache=True, nogil=True, boundscheck=False)(_sweep_loops))
+    return _COMPILED[0]
+
+
+def _sweep_loops(p, w, ww, deflate, weight, t, pp, pd_, a):  # pragma: no cover - runs compiled
+    # Per panel k: a_j = (Σ_i weight_i w_i P_ij) / ww for its columns, then
+    # row by row P_ij ← P_ij − w_i a_j and the sums of PP_j (into pp) and (Pᵀd)_js (into
+    # pd_[k, s]). Without deflate, a is 0 and w is 0: P_ij − 0 is P_ij.
+    n_panels, n_rows, width = p.shape
+    n_out = t.shape[1]
+    for k in range(n_panels):
+        panel = p[k]
+        ak = a[k * width:(k + 1) * width]
+        qk = pp[k * width:(k + 1) * width]
+        dk = pd_[k]
+        ak[:] = 0.0
+        qk[:] = 0.0
+        dk[:, :] = 0.0
+        if deflate:
+            for i in range(n_rows):
+                m = weight[i] * w[i]
+                row = panel[i]
+                for j in range(width):
+                    ak[j] += m * row[j]
+            for j in range(width):
+                ak[j] /= ww
+        for i in range(n_rows):
+            row = panel[i]
+            wi = w[i]
+            g = weight[i]
+            for j in range(width):
+                v = row[j] - wi * ak[j]
+                row[j] = v
+                qk[j] += (v * v) * g
+            for s in range(n_out):
+                u = t[i, s]
+                ds = dk[s]
+                for j in range(width):
+                    ds[j] += row[j] * u

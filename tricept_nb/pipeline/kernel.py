@@ -71,7 +71,7 @@ IMPORT_ENVIRONMENT = ("PYTHON", "OPENBLAS", "GOTO", "NPY_", "NUMPY", "OMP_", "MK
 #: itself to the IPython shell it finds when it is imported, and the shell exists only in a kernel.
 PRELOAD = (
     "numpy", "scipy.linalg", "scipy.optimize", "scipy.spatial", "scipy.stats", "scipy.interpolate", "pandas",
-    "sklearn.base", "sklearn.utils.validation", "sympy", "matplotlib", "threadpoolctl", "joblib",
+    "sklearn.base", "sklearn.utils.validation", "sympy", "matplotlib", "threadpoolctl", "joblib", "numba",
     "IPython", "IPython.display", "ipykernel.kernelapp", "ipykernel.ipkernel", "ipykernel.zmqshell",
     "ipykernel.debugger",
     "jupyter_client.session", "myst_nb",

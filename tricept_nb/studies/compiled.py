@@ -20,11 +20,7 @@ import math
 
 import numpy as np
 import pandas as pd
-
-try:
-    from numba import njit
-except ImportError as err:  # pragma: no cover - numba is an optional extra of the library
-    raise ImportError("tricept_nb.studies.compiled needs numba: pip install 'tricept_nb[compiled]'") from err
+from numba import njit
 
 from ..nets.scaled import RBF_FOLDED, ScaledModel, free_variables, mlp_single, rbf_rounding_bound, rbf_single
 from ..paper.workspace import random_workspace_poses

@@ -4,10 +4,11 @@ On the paper's data the training rows repeat heavily (the trajectory dwells), an
 a candidate centre of :class:`~tricept_nb.nets.rbf.NewRBRegressor`. A repeat of a chosen centre
 deflates to rounding noise, whose score is normalized by its own tiny length, so whether it is
 picked — and with it the MSE at a given neuron count — is decided by the last bits of sums
-whose order the BLAS kernel and the order of the rows set. One fit is one draw. This module
-draws many: for each seed's dividerand split (:func:`~tricept_nb.studies.experiments.make_split`), draw
-0 is the training rows as given and draws 1…n are seeded permutations of them: the same data,
-the same algorithm, other roundings.
+whose order the order of the rows sets, and of the radbas values, which numpy computes
+differently on different CPUs. One fit is one draw. This module draws many: for each seed's
+dividerand split (:func:`~tricept_nb.studies.experiments.make_split`), draw 0 is the training
+rows as given and draws 1…n are seeded permutations of them: the same data, the same
+algorithm, other roundings.
 
 The rule that turns a distribution into a verdict (:func:`paper_side`): the paper's value lies
 *inside* if it is between the 5 % and 95 % quantiles of the runs, *below* or *above* if it is
