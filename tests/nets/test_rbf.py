@@ -192,7 +192,7 @@ def test_keeps_improving_on_the_papers_dwelling_data():
     # Which repeats the toolbox picks is decided by rounding, so the test takes several row
     # orders (rounding draws) and asserts what holds in every one: rounded as MATLAB rounds, the
     # MSE leaves the 1.49 mm² plateau of neurons 3-6 (with a fused multiply-add it stayed there to
-    # neuron 20, picking 11-18 repeats) and few repeats are picked (measured: 2-5 in 12 draws).
+    # neuron 20, picking 11-18 repeats) and few repeats are picked (measured: 1-4 in 8 draws).
     from tricept_nb.paper.data import make_dataset
     from tricept_nb.paper.printed import N_SAMPLES
     from tricept_nb.robot.geometry import TriceptGeometry
