@@ -47,8 +47,6 @@ def _timeout(text: str) -> float:
     return value
 
 
-
-
 def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 

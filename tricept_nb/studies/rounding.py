@@ -45,7 +45,7 @@ __all__ = ["N_DRAWS", "N_JOBS", "QUANTILES", "row_order", "rounding_draw", "roun
            "repeat_pick_sentence", "draws_phrase", "PAPER_AT"]
 
 #: Row orders per seed besides the rows as given: 5 seeds × 21 orders is 105 runs per variant
-#: and kind of data (about a minute on two cores).
+#: and kind of data (about 90 core-seconds in all, 0.4 s per run of the three fitted selections).
 N_DRAWS = 20
 #: Workers of the study as the chapters and the report run it (the results do not depend on it).
 N_JOBS = 2
