@@ -177,6 +177,9 @@ test-browser-check test-book-checks: test-book-render
 # After the JupyterLab check, on its slot: when the book is built, the browser check takes the
 # free slot at once, not after them.
 test-outputs test-readme: test-lab
+# After the unit tests: where they outlast the chapters (RERUN=1, the chapters' results cached),
+# the book takes the slot the chapters free, and the JupyterLab check the unit tests' slot.
+test-lab: test-unit
 endif
 test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab
 
