@@ -33,6 +33,7 @@ import hashlib
 
 import numpy as np
 import scipy.linalg
+from numba import njit
 from scipy.spatial.distance import cdist
 from sklearn.utils.validation import check_is_fitted
 from threadpoolctl import threadpool_limits
@@ -405,23 +406,13 @@ def _sweep(p: np.ndarray, w: np.ndarray | None, weight: np.ndarray, t_sum: np.nd
     deflate = w is not None
     w = np.ascontiguousarray(w if deflate else np.zeros(n_rows), dtype=float)
     ww = float(np.sum(w * (weight * w))) if deflate else 1.0
-    _sweep_compiled()(p, w, ww, deflate, weight, np.ascontiguousarray(t_sum, dtype=float), pp, pd_,
-                      np.empty(n_panels * width))
+    _sweep_loops(p, w, ww, deflate, weight, np.ascontiguousarray(t_sum, dtype=float), pp, pd_,
+                 np.empty(n_panels * width))
     return pp[:n_columns], pd_.transpose(0, 2, 1).reshape(-1, n_out)[:n_columns]
 
 
-_COMPILED: list = []
-
-
-def _sweep_compiled():
-    # _sweep_loops compiled by numba on first use (its machine code cached beside this module).
-    if not _COMPILED:
-        from numba import njit
-
-        _COMPILED.append(njit(cache=True, nogil=True, boundscheck=False)(_sweep_loops))
-    return _COMPILED[0]
-
-
+# Compiled by numba at its first call; the machine code is cached beside this module.
+@njit(cache=True, nogil=True, boundscheck=False)
 def _sweep_loops(p, w, ww, deflate, weight, t, pp, pd_, a):  # pragma: no cover - runs compiled
     # Per panel k: a_j = (Σ_i weight_i w_i P_ij) / ww for its columns, then
     # row by row P_ij ← P_ij − w_i a_j and the sums of PP_j (into pp) and (Pᵀd)_js (into
