@@ -187,12 +187,16 @@ def test_the_deflation_is_row_order_sums_of_rounded_operations():
     assert np.column_stack([rbf._column(panels, j) for j in range(45)]).tobytes() == p.tobytes()
 
 
-def test_keeps_improving_on_the_papers_dwelling_data():
+def test_leaves_the_plateau_on_the_papers_dwelling_data():
     # The paper's real data (spread 200): 1 687 distinct inputs among 4 095 training rows.
     # Which repeats the toolbox picks is decided by rounding, so the test takes several row
     # orders (rounding draws) and asserts what holds in every one: rounded as MATLAB rounds, the
-    # MSE leaves the 1.49 mm² plateau of neurons 3-6 (with a fused multiply-add it stayed there to
-    # neuron 20, picking 11-18 repeats) and few repeats are picked (measured: 1-4 in 8 draws).
+    # MSE leaves the 1.49 mm² plateau of neurons 3-6 and stays off it (with a fused multiply-add
+    # it stayed there to neuron 20, picking 11-18 repeats), and few repeats are picked (measured:
+    # 1-5 in 8 draws, on CPUs with and without AVX-512). The MSE need not fall at every neuron: a
+    # repeat adds a near-dependent column, whose least-squares solution moves in its last bits
+    # (measured: up to 2 % up at one step; the 20th neuron's MSE 7e-5 above the 14th's in the
+    # rows as given, on an AVX2 CPU, and below it with AVX-512).
     from tricept_nb.paper.data import make_dataset
     from tricept_nb.paper.printed import N_SAMPLES
     from tricept_nb.robot.geometry import TriceptGeometry
@@ -204,8 +208,8 @@ def test_keeps_improving_on_the_papers_dwelling_data():
         order = np.arange(len(split.x_train)) if draw == 0 else rng.permutation(len(split.x_train))
         m = NewRBRegressor(spread=200.0, max_neurons=20).fit(split.x_train[order], split.y_train[order])
         assert m.n_iter_ == 20 and m.stop_reason_ == "max_neurons"
-        assert m.loss_curve_[13] < 0.01 < 1.0 < m.loss_curve_[2], (draw, m.loss_curve_)
-        assert m.loss_curve_[-1] <= m.loss_curve_[13]
+        assert 1.0 < m.loss_curve_[2], (draw, m.loss_curve_)
+        assert np.max(m.loss_curve_[13:]) < 0.01, (draw, m.loss_curve_)
         assert m.repeat_picks_ <= 8, (draw, m.repeat_picks_)
 
 
