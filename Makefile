@@ -91,6 +91,8 @@ unit: install
 KERNEL_SERVER = $(BIN)/python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --serve --
 
 # Re-execute every notebook with papermill into build/notebooks, regenerating build/figures.
+# Each chapter's runner is forked by the kernel server too (it is started with the server's
+# interpreter flags): its papermill, nbclient and jupyter_client are imported once, not fifteen times.
 # Two at a time. A notebook whose inputs (itself, the package, the pinned environment, the
 # figures its last run wrote) are those of its last successful run is not executed again
 # (tricept_nb.pipeline.run --skip-unchanged); RERUN=1 executes every one.
@@ -101,7 +103,7 @@ notebooks: install
 $(BUILD)/notebooks/%.ipynb: notebooks/%.ipynb FORCE
 	$(call begin,notebook-$*)
 	@echo "run $< -> $@"
-	@mkdir -p $(@D) && $(BIN)/python -m tricept_nb.pipeline.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
+	@mkdir -p $(@D) && $(BIN)/python -Xfrozen_modules=off -m tricept_nb.pipeline.run $< $@ -k python3 --timeout 900 $(if $(RERUN),,--skip-unchanged) \
 	  2>&1 | grep -v -E "Kernel is running over TCP|^$$"; test $${PIPESTATUS[0]} -eq 0
 	$(call end,notebook-$*)
 

@@ -155,6 +155,20 @@ SERVED = textwrap.dedent(r'''
         return kernel_pid, False
     pids = []
     result["orphan_pid"], result["orphan_gone"] = asyncio.run(orphan())
+
+    # The chapters' runner, as make starts it: forked by the server, so the process that runs
+    # the notebook (the kernel's manager, JPY_PARENT_PID) is not the one started here.
+    import subprocess
+    path = notebook("runner.ipynb", "import os, json\nprint(json.dumps({'manager': int(os.environ['JPY_PARENT_PID'])}))")
+    runner = [sys.executable, "-Xfrozen_modules=off", "-m", "tricept_nb.pipeline.run", str(path)]
+    started = subprocess.Popen([*runner, str(folder / "out-runner.ipynb"), "-k", "python3"])
+    status = started.wait()
+    out = nbformat.read(folder / "out-runner.ipynb", as_version=4)
+    result["runner"] = {"status": status, "requester": started.pid,
+                        "manager": json.loads(out.cells[-1].outputs[0]["text"])["manager"]}
+    refused = subprocess.run([*runner, str(folder / "out-refused.ipynb"), "-p", "nope", "1"], capture_output=True,
+                             text=True)
+    result["runner_refused"] = {"status": refused.returncode, "stderr": refused.stderr}
     print("RESULT " + json.dumps(result))
 ''')
 
@@ -198,6 +212,28 @@ def test_a_served_kernel_is_interrupted_at_the_timeout(served):
 
 def test_a_served_kernel_dies_with_its_requester(served):
     assert served["orphan_gone"], f"kernel {served['orphan_pid']} outlived its requester"
+
+
+def test_a_chapters_runner_is_forked_by_the_server(served):
+    run = served["runner"]
+    assert run["status"] == 0
+    assert run["manager"] != run["requester"]  # the notebook ran in the fork, not in the process make started
+
+
+def test_a_forked_runner_reports_as_the_runner_does(served):
+    # Its exit status and its one-line error reach the requester's caller.
+    run = served["runner_refused"]
+    assert run["status"] == 2
+    assert "unknown parameter(s) ['nope']" in run["stderr"] and "Traceback" not in run["stderr"]
+
+
+def test_forked_refuses_bad_input_and_needs_a_server(monkeypatch):
+    monkeypatch.delenv("TRICEPT_KERNEL_SERVER", raising=False)
+    assert kernel.forked("run", ["a.ipynb", "b.ipynb"]) is None
+    with pytest.raises(ValueError, match="role='shell' must be one of"):
+        kernel.forked("shell", [])
+    with pytest.raises(TypeError, match="argv"):
+        kernel.forked("run", "a.ipynb")
 
 
 def test_a_kernel_with_a_child_that_ignores_sigterm_exits_at_once(served):

@@ -32,6 +32,12 @@ a refused request, or one without a server, starts the kernel in the requesting 
 A forked kernel ends as any process does (its threads joined, every exit handler run, its
 streams flushed) but without tearing down the server's modules (0.6-0.8 s of a core saved).
 
+**Chapter runners.** The server also forks the chapters' runner (``python -Xfrozen_modules=off
+-m tricept_nb.pipeline.run``, as ``make`` starts it for each chapter) when asked by
+:func:`forked`: the runner's papermill, nbclient and jupyter_client (0.7 s of a core to import)
+are then imported once, in the server, as the kernels' libraries are. A runner is served, or
+refused, as a kernel is; a refused one runs in the requesting process.
+
 **Child processes.** At shutdown ipykernel signals the kernel's child processes and polls for
 them for up to 29 s, counting dead ones it has not reaped; the resource trackers that a joblib
 sweep on several workers leaves ignore SIGTERM, so such a kernel (chapter 4's) waited 29 s
@@ -54,8 +60,8 @@ import tempfile
 import threading
 from pathlib import Path
 
-__all__ = ["kernel_app", "end_children", "install", "serve", "main", "PRELOAD", "SERVER_ENV", "IMPORT_ENVIRONMENT",
-           "CHILD_GRACE_S"]
+__all__ = ["kernel_app", "end_children", "install", "serve", "forked", "main", "PRELOAD", "SERVER_ENV",
+           "IMPORT_ENVIRONMENT", "CHILD_GRACE_S", "ROLES"]
 
 #: The module the kernelspec runs.
 MODULE = "tricept_nb.pipeline.kernel"
@@ -80,7 +86,14 @@ PRELOAD = (
     "tricept_nb.nets.mlp", "tricept_nb.nets.rbf", "tricept_nb.paper.data", "tricept_nb.paper.printed",
     "tricept_nb.paper.verdicts", "tricept_nb.studies.experiments", "tricept_nb.studies.rounding",
     "tricept_nb.studies.sweeps",
+    # The chapters' runner (role "run").
+    "papermill", "nbclient", "nbformat", "jupyter_client.manager", "tricept_nb.pipeline.run",
 )
+#: What the server forks: a kernel (the kernelspec's command), or the ``main(argv)`` of a module
+#: named here: the chapters' runner (:func:`tricept_nb.pipeline.run.main`, which asks for it, so
+#: it is named, not imported, here).
+RUNNERS = {"run": "tricept_nb.pipeline.run"}
+ROLES = ("kernel", *RUNNERS)
 
 _APP = []
 
@@ -216,12 +229,26 @@ class _Lines:
 # ---------------------------------------------------------------------------------------------
 # The requesting side: the kernelspec's command.
 
-def _through_server(address: str, argv: list[str]) -> int | None:
-    # The kernel's exit status when the server ran it, None when there is none or it refused.
+def forked(role: str, argv: list[str]) -> int | None:
+    """Run ``role`` (one of :data:`ROLES`) with ``argv`` in a process forked by the server in
+    ``$TRICEPT_KERNEL_SERVER``, with this process's standard streams, folder and environment,
+    relaying the signals this process gets; returns its exit status, or None when there is no
+    server or it refused the request (the caller then runs ``role`` itself)."""
+    if role not in ROLES:
+        raise ValueError(f"role={role!r} must be one of {ROLES}")
+    if not isinstance(argv, (list, tuple)) or not all(isinstance(a, str) for a in argv):
+        raise TypeError(f"argv={argv!r} must be a list of str")
+    address = os.environ.get(SERVER_ENV)
+    return _through_server(address, list(argv), role) if address else None
+
+
+def _through_server(address: str, argv: list[str], role: str = "kernel") -> int | None:
+    # The exit status of what the server ran, None when there is none or it refused.
     conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
         conn.connect(address)
-        _send(conn, {"argv": argv, "cwd": os.getcwd(), "env": dict(os.environ), **_interpreter()}, fds=(0, 1, 2))
+        _send(conn, {"argv": argv, "role": role, "cwd": os.getcwd(), "env": dict(os.environ), **_interpreter()},
+              fds=(0, 1, 2))
         lines = _Lines(conn)
         reply = lines.read()
     except OSError:
@@ -277,10 +304,10 @@ def _end_forked_kernel() -> None:
 # The server.
 
 class _Child(Exception):
-    # Raised in a forked kernel, to leave the server's loop with the kernel's arguments.
-    def __init__(self, argv):
+    # Raised in a forked process, to leave the server's loop with its role and arguments.
+    def __init__(self, argv, role="kernel"):
         super().__init__()
-        self.argv = argv
+        self.argv, self.role = argv, role
 
 
 def _os_threads() -> int:
@@ -314,6 +341,8 @@ def _refusal(request: dict, imported_under: dict, fingerprint: str) -> str | Non
         return "another environment"
     if code_fingerprint() != fingerprint:
         return "the package's sources changed since the server imported them"
+    if request.get("role", "kernel") not in ROLES:
+        return f"an unknown role {request.get('role')!r}"
     return None
 
 
@@ -339,7 +368,8 @@ def _fork_kernel(conn: socket.socket, lines: _Lines, request: dict, listener: so
     os.environ.clear()
     os.environ.update(request["env"])
     argv = list(request["argv"])
-    if os.environ.get("JPY_PARENT_PID", "").isdigit():
+    role = request.get("role", "kernel")
+    if role == "kernel" and os.environ.get("JPY_PARENT_PID", "").isdigit():
         # ipykernel reads its parent's pid from the environment when it is imported, which was in
         # the server: the requester's is given on the command line instead.
         argv.append(f"--IPKernelApp.parent_handle={os.environ['JPY_PARENT_PID']}")
@@ -355,7 +385,7 @@ def _fork_kernel(conn: socket.socket, lines: _Lines, request: dict, listener: so
         os.kill(os.getpid(), signal.SIGKILL)
 
     threading.Thread(target=watch, name="requester", daemon=True).start()
-    raise _Child(argv)
+    raise _Child(argv, role)
 
 
 def serve(command: list[str]) -> int:
@@ -446,6 +476,12 @@ def main(argv: list[str] | None = None) -> int:
             return serve(command)
         except _Child as child:
             _FORKED.append(1)
+            if child.role in RUNNERS:
+                import importlib
+
+                status = importlib.import_module(RUNNERS[child.role]).main(child.argv)
+                _FORKED.append(status)
+                return status
             _run_kernel(child.argv)
             _FORKED.append(0)
             return 0

@@ -156,4 +156,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # Forked by the kernel server where one serves this interpreter (tricept_nb.pipeline.kernel),
+    # else run here.
+    from .kernel import forked
+
+    status = forked("run", sys.argv[1:])
+    sys.exit(main() if status is None else status)
