@@ -40,7 +40,7 @@ end = @date +%s.%N > $(PHASES)/$(1).end
 cpu_line = head -1 /proc/stat > $(PHASES)/test.cpu.$(1) 2>/dev/null || true
 cpu = @$(call cpu_line,$(1))
 
-.PHONY: install test test-steps test-unit test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
+.PHONY: install test test-steps test-unit test-wheel test-outputs test-readme test-book-render test-lab test-book-checks test-browser-check unit notebooks nbval book book-render book-checks browser-check figures bench variants readme lint lab clean FORCE
 
 install: $(STAMP)
 
@@ -182,13 +182,23 @@ test-outputs test-readme: test-lab
 # After the unit tests: where they outlast the chapters (RERUN=1, the chapters' results cached),
 # the book takes the slot the chapters free, and the JupyterLab check the unit tests' slot.
 test-lab: test-unit
+# The wheel's test (it builds and installs the wheel: about 9 s of a core) on the slot that the
+# checks after the JupyterLab check leave free while the book builds, not before the chapters.
+test-wheel: test-readme
 endif
-test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab
+test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab test-wheel
 
+# make test's unit tests: all of tests/, the wheel's test as a step of its own (test-wheel).
+UNIT_LATE := tests/test_wheel.py
 test-unit: install
 	$(call begin,unit)
-	@$(ONCE) unit -- $(BIN)/python -m pytest tests
+	@$(ONCE) unit -- $(BIN)/python -m pytest tests $(addprefix --deselect ,$(UNIT_LATE))
 	$(call end,unit)
+
+test-wheel: install
+	$(call begin,wheel)
+	@$(ONCE) wheel -- $(BIN)/python -m pytest -q -p no:cacheprovider $(UNIT_LATE)
+	$(call end,wheel)
 
 test-outputs: install
 	$(call begin,outputs)

@@ -27,6 +27,7 @@ LABELS = {
     "test": "make test, in all",
     "install": "install (make install)",
     "unit": "unit tests",
+    "wheel": "wheel test",
     "outputs": "outputs comparison",
     "readme": "readme check",
     "book": "book (jupyter-book -W)",
