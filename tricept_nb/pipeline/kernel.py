@@ -61,7 +61,7 @@ import threading
 from pathlib import Path
 
 __all__ = ["kernel_app", "end_children", "install", "serve", "forked", "main", "PRELOAD", "SERVER_ENV",
-           "IMPORT_ENVIRONMENT", "CHILD_GRACE_S", "ROLES"]
+           "IMPORT_ENVIRONMENT", "CHILD_GRACE_S", "ROLES", "RUNNERS"]
 
 #: The module the kernelspec runs.
 MODULE = "tricept_nb.pipeline.kernel"
@@ -89,10 +89,10 @@ PRELOAD = (
     # The chapters' runner (role "run").
     "papermill", "nbclient", "nbformat", "jupyter_client.manager", "tricept_nb.pipeline.run",
 )
-#: What the server forks: a kernel (the kernelspec's command), or the ``main(argv)`` of a module
-#: named here: the chapters' runner (:func:`tricept_nb.pipeline.run.main`, which asks for it, so
-#: it is named, not imported, here).
+#: The modules whose ``main(argv)`` the server forks, by role: the chapters' runner
+#: (:mod:`tricept_nb.pipeline.run`, which asks for it, so it is named here, not imported).
 RUNNERS = {"run": "tricept_nb.pipeline.run"}
+#: What the server forks: a kernel (the kernelspec's command) or one of :data:`RUNNERS`.
 ROLES = ("kernel", *RUNNERS)
 
 _APP = []
