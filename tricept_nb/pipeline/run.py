@@ -15,6 +15,11 @@ kernel server's socket), the kernel and the parameters, and the figures and data
 wrote, still as it wrote them. Their hash is kept beside OUTPUT (``OUTPUT.inputs.json``). A notebook's outputs are a function of
 these inputs (the chapters are deterministic, and ``make test`` checks the committed outputs
 against them), so an identical run proves nothing new.
+
+Where a kernel server runs (``make``'s chapters: :mod:`tricept_nb.pipeline.kernel`) and this
+interpreter was started as the server was (``-Xfrozen_modules=off``), the run is forked by the
+server, which has imported papermill and the rest once; the exit status and the messages are
+the same.
 """
 
 from __future__ import annotations
