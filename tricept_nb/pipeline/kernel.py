@@ -242,7 +242,7 @@ def forked(role: str, argv: list[str]) -> int | None:
     return _through_server(address, list(argv), role) if address else None
 
 
-def _through_server(address: str, argv: list[str], role: str = "kernel") -> int | None:
+def _through_server(address: str, argv: list[str], role: str) -> int | None:
     # The exit status of what the server ran, None when there is none or it refused.
     conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
@@ -485,8 +485,8 @@ def main(argv: list[str] | None = None) -> int:
             _run_kernel(child.argv)
             _FORKED.append(0)
             return 0
-    elif os.environ.get(SERVER_ENV):
-        status = _through_server(os.environ[SERVER_ENV], argv)
+    else:
+        status = forked("kernel", argv)
         if status is not None:
             return status
     _run_kernel(argv)

@@ -246,8 +246,9 @@ def _compare_polynomials(eq: str, printed: sp.Expr, derived: sp.Expr) -> list[Er
 
 @lru_cache(maxsize=1)
 def _errata() -> tuple[Erratum, ...]:
-    # The derivation takes 3-4 s of sympy; the chapters, the report and the README check each
-    # need it: it runs once per version of the package, through the computation cache.
+    # The derivation takes about 1.3 s of sympy (measured: errata() 1.98 s in a fresh process,
+    # 0.64 s from the cache); chapter 1, the report and the README check each need it: it runs
+    # once per version of the package, through the computation cache.
     from ..pipeline.cache import cached
 
     return cached(_derived_errata)
