@@ -146,10 +146,13 @@ SERVED = textwrap.dedent(r'''
                                              output_hook=lambda m: pids.append(m["content"].get("text")))
         kernel_pid = int([p for p in pids if p][0])
         os.kill(km.provisioner.pid, signal.SIGKILL)  # the requester, as Jupyter kills a kernel
-        for _ in range(100):
+        for _ in range(200):
             try:
                 os.kill(kernel_pid, 0)
-            except ProcessLookupError:
+                # A dead kernel the server has not reaped yet (a zombie, on a busy machine) is gone.
+                if Path(f"/proc/{kernel_pid}/stat").read_text().rpartition(")")[2].split()[0] == "Z":
+                    return kernel_pid, True
+            except (ProcessLookupError, FileNotFoundError):
                 return kernel_pid, True
             time.sleep(0.05)
         return kernel_pid, False

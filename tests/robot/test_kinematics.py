@@ -183,6 +183,26 @@ def test_bad_poses_raise(poses, match):
         inverse_kinematics(poses, TriceptGeometry.paper_fit())
 
 
+@pytest.mark.parametrize("n", [1, 8, 9])
+def test_a_bad_pose_among_a_few_is_named(n):
+    # Up to 8 poses are checked in plain Python, more with numpy: both name the same row.
+    x = np.tile([0.1, 0.2, 500.0], (n, 1))
+    x[n - 1, 1] = np.pi / 2
+    with pytest.raises(ValueError, match=rf"poses\[{n - 1}\] has psi = 1.57\d* rad, outside the allowed range"):
+        inverse_kinematics(x, TriceptGeometry.paper_fit())
+
+
+@pytest.mark.parametrize("passive_leg", ["fixed", "rotating"])
+def test_one_pose_at_a_time_gives_the_batchs_bits(geometry, random_poses, passive_leg):
+    # Newton and the geometry fit evaluate one pose at a time: the same numbers, to the bit.
+    batch_q = inverse_kinematics(random_poses, geometry, passive_leg=passive_leg)
+    batch_j = jacobian(random_poses, geometry, passive_leg=passive_leg)
+    for i in range(0, len(random_poses), 25):
+        one = random_poses[i:i + 1]
+        assert np.array_equal(inverse_kinematics(one, geometry, passive_leg=passive_leg), batch_q[i:i + 1])
+        assert np.array_equal(jacobian(one, geometry, passive_leg=passive_leg), batch_j[i:i + 1])
+
+
 def test_bad_passive_leg_raises():
     with pytest.raises(ValueError, match="passive_leg='tilted' is not a known model"):
         inverse_kinematics([[0, 0, 500.0]], TriceptGeometry.paper_fit(), passive_leg="tilted")

@@ -33,6 +33,8 @@ __all__ = [
 ANGLE_LIMIT = math.pi / 2
 
 _NAMES = ("theta", "psi", "c")
+#: Up to this many poses are checked in plain Python, where numpy's reductions cost more.
+_FEW = 8
 
 
 #: Column names a DataFrame of poses may carry (matched by name, in any order).
@@ -63,6 +65,8 @@ def check_poses(poses, name: str = "poses") -> np.ndarray:
         message names the row, the value and the allowed range.
     """
     arr = _as_rows(poses, name, _NAMES, _POSE_ALIASES)
+    if arr.shape[0] <= _FEW and all(abs(t) < ANGLE_LIMIT and abs(p) < ANGLE_LIMIT and c > 0 for t, p, c in arr.tolist()):
+        return arr  # a few poses, all valid (Newton and the geometry fit check one at a time)
     for col in (0, 1):
         out = np.abs(arr[:, col]) >= ANGLE_LIMIT
         if out.any():
@@ -181,36 +185,23 @@ def _cos_sin(x: np.ndarray, reproducible: bool) -> tuple[np.ndarray, np.ndarray]
 
 def _rotation(theta: np.ndarray, psi: np.ndarray, reproducible: bool = False) -> np.ndarray:
     (ct, st), (cp, sp) = _cos_sin(theta, reproducible), _cos_sin(psi, reproducible)
-    zero = np.zeros_like(ct)
-    return np.stack(
-        [
-            np.stack([ct, sp * st, cp * st], axis=-1),
-            np.stack([zero, cp, -sp], axis=-1),
-            np.stack([-st, ct * sp, ct * cp], axis=-1),
-        ],
-        axis=-2,
-    )
+    return _matrices(ct.shape, ct, sp * st, cp * st, 0.0, cp, -sp, -st, ct * sp, ct * cp)
+
+
+def _matrices(shape: tuple, *entries) -> np.ndarray:
+    # 3 × 3 matrices from their nine entries, row by row (arrays of ``shape``, or 0.0), written
+    # into one array: Newton and the geometry fit call this for one pose at a time, where
+    # nested np.stack calls cost four times as much. Each entry is stored as computed.
+    out = np.empty((*shape, 9))
+    for k in range(9):
+        out[..., k] = entries[k]
+    return out.reshape(*shape, 3, 3)
 
 
 def _rotation_derivatives(theta, psi) -> tuple[np.ndarray, np.ndarray]:
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
-    zero = np.zeros_like(ct)
-    d_theta = np.stack(
-        [
-            np.stack([-st, sp * ct, cp * ct], axis=-1),
-            np.stack([zero, zero, zero], axis=-1),
-            np.stack([-ct, -st * sp, -st * cp], axis=-1),
-        ],
-        axis=-2,
-    )
-    d_psi = np.stack(
-        [
-            np.stack([zero, cp * st, -sp * st], axis=-1),
-            np.stack([zero, -sp, -cp], axis=-1),
-            np.stack([zero, ct * cp, -ct * sp], axis=-1),
-        ],
-        axis=-2,
-    )
+    d_theta = _matrices(ct.shape, -st, sp * ct, cp * ct, 0.0, 0.0, 0.0, -ct, -st * sp, -st * cp)
+    d_psi = _matrices(ct.shape, 0.0, cp * st, -sp * st, 0.0, -sp, -cp, 0.0, ct * cp, -ct * sp)
     return d_theta, d_psi
 
 
@@ -218,7 +209,8 @@ def _local_points(c: np.ndarray, geometry: TriceptGeometry, passive_leg: str) ->
     # Joint i in the moving frame, measured from the rotation centre O (rotating leg) or C
     # (fixed leg): shape (n, 3 joints, 3 coordinates).
     offset = geometry.d + (c if passive_leg == "rotating" else 0.0)
-    local = np.broadcast_to(geometry.platform_points(), (c.shape[0], 3, 3)).copy()
+    local = np.empty((c.shape[0], 3, 3))
+    local[:] = geometry.platform_points()
     local[:, :, 2] += np.reshape(offset, (-1, 1))
     return local
 
