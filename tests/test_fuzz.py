@@ -650,6 +650,8 @@ def build_cases() -> list[Case]:
               {"table": SWEEP, "paper": dict.fromkeys(SWEEP.columns[1:], 1.0)}, {"table": "df", "paper": "dict"}),
         _case("figures.save_figure", lambda fig, name: _m("figures").save_figure(fig, name),
               {"fig": FIGURE, "name": "x"}, {"fig": "callable", "name": "str"}, exact={"name": ["", "../x", ".x"]}),
+        _case("figures.saved_png", lambda fig, path: _m("figures").saved_png(fig, path),
+              {"fig": FIGURE, "path": Path("/tmp/tricept_fuzz/x.png")}, {"fig": "callable", "path": "path"}),
         _case("report.reproduction_table", lambda results: _m("report").reproduction_table(results),
               {"results": None}, {"results": "dict"}, allow_none=("results",)),
         _case("report.timing_table", lambda results: _m("report").timing_table(results),

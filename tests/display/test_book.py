@@ -83,6 +83,40 @@ def test_show_figure_describes_the_figure_and_captions_it_with_its_download_link
         book.show_figure(plt.figure(), tmp_path / "f.png", caption=" ")
 
 
+def test_a_saved_figure_is_shown_as_the_file_it_was_saved_to(monkeypatch, tmp_path):
+    import base64
+    import io
+
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from IPython.core.pylabtools import print_figure
+    from PIL import Image
+
+    from tricept_nb.display.figures import save_figure, saved_png
+
+    monkeypatch.setenv("TRICEPT_BUILD", str(tmp_path))
+    shown = _captured(monkeypatch)
+    fig, ax = plt.subplots(figsize=(4, 3), dpi=150)
+    ax.plot([0, 1], [0, 1])
+    ax.set_title("a title the crop must keep")
+    inline = print_figure(fig, "png")  # what the inline backend would show, drawn apart
+    path = save_figure(fig, "f")
+    assert saved_png(fig, path) == path.read_bytes() and saved_png(fig, tmp_path / "other.png") is None
+    book.show_figure(fig, path, alt="A line.")
+    (image, _), _ = shown
+    assert base64.b64decode(image["image/png"]) == path.read_bytes()
+    pixels = [np.asarray(Image.open(io.BytesIO(data))) for data in (path.read_bytes(), inline)]
+    assert pixels[0].shape == pixels[1].shape == (pixels[1].shape[0], pixels[1].shape[1], 4)
+    assert np.array_equal(*pixels)
+    # A figure that was not saved to the path is drawn, as before.
+    other, ax = plt.subplots()
+    ax.plot([1, 0])
+    book.show_figure(other, path, alt="Another line.")
+    assert base64.b64decode(shown[-2][0]["image/png"]) != path.read_bytes()
+    with pytest.raises(TypeError, match="matplotlib Figure"):
+        saved_png("fig", path)
+
+
 def test_show_player_gives_the_players_image_its_alt_text(monkeypatch, tmp_path):
     from tricept_nb.display import animation
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+import weakref
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -12,7 +14,7 @@ from matplotlib.ticker import MaxNLocator
 from ..pipeline.paths import figures_dir
 from ..robot.geometry import TriceptGeometry, check_geometry, check_passive_leg
 from ..robot.kinematics import check_poses, joint_positions, rotation_from_angles
-from ..validation import check_dataframe, check_numbers, check_real
+from ..validation import ParameterTypeError, check_dataframe, check_numbers, check_real
 
 #: Width [in] of a figure that fills the book's text column, and the resolution figures are
 #: drawn at: at these, text in a figure reads at the size of the text around it, and stays sharp.
@@ -21,7 +23,8 @@ DPI = 150
 
 __all__ = ["mechanism_points", "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels",
            "fig2_mlp_diagram", "fig3_rbf_diagram", "fig4_input_distribution", "fig5_6_performance",
-           "fig_rbf_variants", "fig_rbf_rounding", "fig7_error_histograms", "fig_geometry_sweep", "fig_baselines", "save_figure"]
+           "fig_rbf_variants", "fig_rbf_rounding", "fig7_error_histograms", "fig_geometry_sweep", "fig_baselines", "save_figure",
+           "saved_png"]
 
 
 def _check_model(model, kind: str, fitted: str, inputs, outputs) -> None:
@@ -566,9 +569,12 @@ def fig3_rbf_diagram(model, inputs=("θ", "ψ", "c"), outputs=("q1", "q2", "q3")
 def save_figure(fig: Figure, name: str) -> Path:
     """Write ``fig`` to ``build/figures/<name>.png`` reproducibly and return the path.
 
-    The PNG carries no software version or date, so identical figures give identical bytes.
-    The figure is recorded in ``build/figures/manifest.json`` with the notebook and parameters
-    of :func:`tricept_nb.pipeline.provenance.set_context` and the commit.
+    The PNG is the image the notebook shows (:func:`~tricept_nb.display.tables.show_figure`
+    displays these bytes, :func:`saved_png`): drawn once, at the figure's own resolution, cropped
+    to what it draws (``bbox_inches="tight"``, as IPython's inline display crops). It carries no
+    software version or date, so identical figures give identical bytes. The figure is recorded
+    in ``build/figures/manifest.json`` with the notebook and parameters of
+    :func:`tricept_nb.pipeline.provenance.set_context` and the commit.
     """
     if not isinstance(fig, Figure):
         raise TypeError(f"fig={fig!r} must be a matplotlib Figure")
@@ -577,7 +583,26 @@ def save_figure(fig: Figure, name: str) -> Path:
     from ..pipeline.provenance import record, staged_path
 
     path = figures_dir() / f"{name}.png"
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=fig.dpi, bbox_inches="tight", metadata={"Software": None})
     # In a notebook run the file lands in place only when the run finishes (provenance).
-    fig.savefig(staged_path(path), dpi=100, metadata={"Software": None})
+    staged_path(path).write_bytes(buffer.getvalue())
     record(name, path)
+    _SAVED[fig] = (path, buffer.getvalue())
     return path
+
+
+#: The last PNG :func:`save_figure` wrote for each figure still alive, with its path.
+_SAVED: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def saved_png(fig: Figure, path) -> bytes | None:
+    """The PNG bytes :func:`save_figure` last wrote for ``fig``, if it wrote them to ``path``;
+    else None. Showing these bytes shows the reader the file behind the download link, and the
+    figure is not drawn a second time."""
+    if not isinstance(fig, Figure):
+        raise ParameterTypeError(f"fig={fig!r:.60} must be a matplotlib Figure")
+    if not isinstance(path, (str, Path)):
+        raise ParameterTypeError(f"path={path!r:.60} must be a str or Path")
+    entry = _SAVED.get(fig)
+    return entry[1] if entry is not None and Path(entry[0]) == Path(path) else None

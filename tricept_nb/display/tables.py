@@ -9,6 +9,7 @@ paper the way the paper prints it; :func:`download_links` offers a chapter's dat
 
 from __future__ import annotations
 
+import base64
 import os
 from pathlib import Path
 
@@ -159,7 +160,11 @@ def show_figure(fig, path, *, alt: str | None = None, caption: str | None = None
         none); the download link follows it. The book sets the figure and this paragraph as one
         ``<figure>`` with its ``<figcaption>``.
 
-    The figure is closed afterwards, so that the inline backend does not show it a second time.
+    The image shown is the PNG that ``save_figure`` wrote to ``path`` for ``fig``
+    (:func:`~tricept_nb.display.figures.saved_png`): the reader sees the file the link
+    downloads, and the figure is drawn once. A figure not saved there is drawn as the inline
+    backend draws it. The figure is closed afterwards, so that the inline backend does not show
+    it a second time.
     """
     import matplotlib.pyplot as plt
     from IPython.core.pylabtools import print_figure
@@ -173,12 +178,16 @@ def show_figure(fig, path, *, alt: str | None = None, caption: str | None = None
     for name, text in (("alt", alt), ("caption", caption)):
         if text is not None and (not isinstance(text, str) or not text.strip()):
             raise ParameterTypeError(f"{name}={text!r:.60} must be a non-empty str")
-    if alt is None:
+    from .figures import saved_png
+
+    png = saved_png(fig, path)
+    if alt is None and png is None:
         display(fig)
     else:
-        # The PNG the inline backend would show, with the description as its text form.
-        display({"image/png": print_figure(fig, "png", base64=True), "text/plain": " ".join(alt.split())},
-                raw=True)
+        # The PNG save_figure wrote there (the download), else the one the inline backend would
+        # show, with the description as its text form.
+        data = base64.b64encode(png).decode("ascii") if png is not None else print_figure(fig, "png", base64=True)
+        display({"image/png": data, "text/plain": repr(fig) if alt is None else " ".join(alt.split())}, raw=True)
     plt.close(fig)
     link = download_links([path])
     display(Markdown(link if caption is None else " ".join(caption.split()) + " " + link))
