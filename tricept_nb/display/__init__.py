@@ -13,7 +13,7 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     "figures": [
         "fig1_mechanism", "fig1_mechanism_models", "fig1_mechanism_panels", "fig2_mlp_diagram", "fig3_rbf_diagram",
         "fig4_input_distribution", "fig5_6_performance", "fig7_error_histograms", "fig_baselines",
-        "fig_geometry_sweep", "fig_rbf_rounding", "fig_rbf_variants", "mechanism_points", "save_figure"
+        "fig_geometry_sweep", "fig_rbf_rounding", "fig_rbf_variants", "mechanism_points", "save_figure", "saved_png"
     ],
     "figures_beyond": [
         "fig_condition_slices", "fig_error_vs_condition", "fig_learning_curves", "fig_search_frontier"
