@@ -146,6 +146,11 @@ def download_links(paths, labels=None) -> str:
 def show_figure(fig, path, *, alt: str | None = None, caption: str | None = None) -> None:
     """Display ``fig`` in the notebook and, below it, its caption and a link to download its PNG.
 
+    The image shown is the PNG that ``save_figure`` wrote to ``path`` for ``fig``, as
+    :func:`~tricept_nb.display.figures.saved_png` returns it: the reader sees the file the link
+    downloads, and the figure is drawn once. A figure not saved there is drawn as the inline
+    backend draws it.
+
     Parameters
     ----------
     fig : matplotlib Figure
@@ -160,11 +165,7 @@ def show_figure(fig, path, *, alt: str | None = None, caption: str | None = None
         none); the download link follows it. The book sets the figure and this paragraph as one
         ``<figure>`` with its ``<figcaption>``.
 
-    The image shown is the PNG that ``save_figure`` wrote to ``path`` for ``fig``
-    (:func:`~tricept_nb.display.figures.saved_png`): the reader sees the file the link
-    downloads, and the figure is drawn once. A figure not saved there is drawn as the inline
-    backend draws it. The figure is closed afterwards, so that the inline backend does not show
-    it a second time.
+    The figure is closed afterwards, so that the inline backend does not show it a second time.
     """
     import matplotlib.pyplot as plt
     from IPython.core.pylabtools import print_figure
