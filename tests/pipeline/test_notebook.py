@@ -29,6 +29,26 @@ def test_unknown_parameter_is_refused(tiny_notebook, tmp_path):
     assert not (tmp_path / "out.ipynb").exists()
 
 
+def test_the_output_is_written_once_when_the_run_ends(tmp_path):
+    import os
+
+    nb = nbformat.v4.new_notebook()
+    out = tmp_path / "out.ipynb"
+    nb.cells = [nbformat.v4.new_code_cell(f"import os\nprint(os.path.exists({str(out)!r}))"),
+                nbformat.v4.new_code_cell("raise RuntimeError('stop')")]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    nbformat.write(nb, tmp_path / "in.ipynb")
+    import papermill as pm
+
+    with pytest.raises(pm.PapermillExecutionError, match="stop"):
+        run_notebook(tmp_path / "in.ipynb", out, kernel_name="python3")
+    # Not written while the first cell ran; written with the failing cell's error at the end.
+    code = [c for c in nbformat.read(out, 4).cells if c.cell_type == "code"]
+    assert code[0].outputs[0]["text"] == "False\n"
+    assert code[1].outputs[0]["ename"] == "RuntimeError"
+    assert os.path.getsize(out) > 0
+
+
 def test_cli_reports_unknown_parameter(tiny_notebook, tmp_path, capsys):
     assert main([str(tiny_notebook), str(tmp_path / "o.ipynb"), "-p", "sead", "1"]) == 2
     assert "unknown parameter(s) ['sead']" in capsys.readouterr().err

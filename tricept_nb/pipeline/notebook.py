@@ -47,6 +47,12 @@ def run_notebook(path: str | Path, output: str | Path, parameters: dict | None =
     ----------
     timeout : float or None
         Seconds each cell may run (papermill's ``execution_timeout``); ``None`` for no limit.
+    **kwargs
+        Passed to ``papermill.execute_notebook``. ``output`` is written when the run ends, and
+        with the failing cell's error when a cell fails, but not before and after every cell as
+        papermill does by default (``request_save_on_cell_execute=True`` restores that): those
+        writes serialize the whole notebook twice per cell, about 5 s of a core over the
+        chapters.
 
     Raises
     ------
@@ -76,6 +82,7 @@ def run_notebook(path: str | Path, output: str | Path, parameters: dict | None =
             f"parameters: unknown parameter(s) {unknown} for {path.name}; it declares {sorted(known)}"
         )
     kwargs.setdefault("kernel_manager_class", _patient_kernel_manager())
+    kwargs.setdefault("request_save_on_cell_execute", False)
     try:
         return pm.execute_notebook(str(path), str(output), parameters=parameters,
                                    cwd=str(path.parent), progress_bar=False,
