@@ -50,7 +50,9 @@ def test_geometry_sweep_on_two_workers_matches_the_serial_run_value_for_value(mo
 def test_sweep_on_a_dask_local_cluster_equals_the_serial_run(df):
     distributed = pytest.importorskip("distributed")
     reference = run_seeds(df, "RBF", [0, 1], neurons=10)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+    # One worker process (and its nanny): the tasks and their results still cross a process
+    # boundary, pickled, as on a cluster; a second worker would add only its start-up (3 s of a core).
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, distributed.Client(cluster):
         on_cluster = seed_runs(df, "RBF", [0, 1], n_jobs=-1, backend="dask", neurons=10)
     _same_runs(on_cluster, reference)
