@@ -189,10 +189,13 @@ endif
 test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab test-wheel
 
 # make test's unit tests: all of tests/, the wheel's test as a step of its own (test-wheel).
+# They and the README check are forked by the kernel server (FORK: numpy, pandas, scipy and the
+# package already imported: 2-2.6 s of a core saved each); without a server they run as usual.
 UNIT_LATE := tests/test_wheel.py
+FORK = $(BIN)/python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --fork
 test-unit: install
 	$(call begin,unit)
-	@$(ONCE) unit -- $(BIN)/python -m pytest tests $(addprefix --deselect ,$(UNIT_LATE))
+	@$(ONCE) unit -- $(FORK) pytest -- tests $(addprefix --deselect ,$(UNIT_LATE))
 	$(call end,unit)
 
 test-wheel: install
@@ -207,7 +210,7 @@ test-outputs: install
 
 test-readme: install
 	$(call begin,readme)
-	@$(ONCE) readme --input $(BUILD)/notebooks -- $(BIN)/python -m tricept_nb.report.readme --check
+	@$(ONCE) readme --input $(BUILD)/notebooks -- $(FORK) readme -- --check
 	$(call end,readme)
 
 test-book-render: install

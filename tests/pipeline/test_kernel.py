@@ -172,6 +172,20 @@ SERVED = textwrap.dedent(r'''
     refused = subprocess.run([*runner, str(folder / "out-refused.ipynb"), "-p", "nope", "1"], capture_output=True,
                              text=True)
     result["runner_refused"] = {"status": refused.returncode, "stderr": refused.stderr}
+
+    # A check forked by the server (make test's unit tests, its README check): pytest, with its
+    # exit status reaching the caller.
+    probe_test = folder / "test_probe.py"
+    probe_test.write_text("import os, pathlib\n\ndef test_parent():\n"
+                          f"    pathlib.Path({str(folder / 'check-parent')!r}).write_text(str(os.getppid()))\n"
+                          "    assert os.environ.get('FAIL') != '1'\n")
+    check = [sys.executable, "-Xfrozen_modules=off", "-m", "tricept_nb.pipeline.kernel", "--fork", "pytest", "--",
+             "-q", "-p", "no:cacheprovider", str(probe_test)]
+    passed = subprocess.run(check, capture_output=True, text=True, cwd=folder)
+    parent = int((folder / "check-parent").read_text())
+    failed = subprocess.run(check, capture_output=True, text=True, cwd=folder, env={**os.environ, "FAIL": "1"})
+    result["check"] = {"passed": passed.returncode, "failed": failed.returncode, "parent": parent,
+                       "output": passed.stdout}
     print("RESULT " + json.dumps(result))
 ''')
 
@@ -228,6 +242,23 @@ def test_a_forked_runner_reports_as_the_runner_does(served):
     run = served["runner_refused"]
     assert run["status"] == 2
     assert "unknown parameter(s) ['nope']" in run["stderr"] and "Traceback" not in run["stderr"]
+
+
+def test_a_check_is_forked_by_the_server_and_reports_its_status(served):
+    check = served["check"]
+    assert check["parent"] == served["server"], check
+    assert check["passed"] == 0 and "1 passed" in check["output"]
+    assert check["failed"] == 1
+
+
+def test_fork_names_its_roles(capsys, monkeypatch):
+    monkeypatch.delenv("TRICEPT_KERNEL_SERVER", raising=False)
+    monkeypatch.setattr(sys, "argv", list(sys.argv))  # the role's command line, as python -m sets it
+    monkeypatch.setattr(sys, "path", list(sys.path))
+    assert kernel.main(["--fork", "shell"]) == 2
+    assert "ROLE must be one of ['pytest', 'readme', 'run'], not 'shell'" in capsys.readouterr().err
+    # Without a server the role runs in this process, with its own exit status.
+    assert kernel.main(["--fork", "readme", "--", "--nope"]) == 2
 
 
 def test_forked_refuses_bad_input_and_needs_a_server(monkeypatch):

@@ -38,6 +38,12 @@ streams flushed) but without tearing down the server's modules (0.6-0.8 s of a c
 are then imported once, in the server, as the kernels' libraries are. A runner is served, or
 refused, as a kernel is; a refused one runs in the requesting process.
 
+**Checks.** ``python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --fork ROLE [--] ARGS``
+runs one of :data:`RUNNERS` so, with ``ARGS`` as its command line: ``pytest`` (as ``python -m
+pytest``) and ``readme`` (the README check), as ``make test`` runs its checks. Each then starts
+with numpy, pandas, scipy, matplotlib and the package imported: the README check takes 1.9 s of
+a core instead of 4.5, the unit tests about 2 s less.
+
 **Child processes.** At shutdown ipykernel signals the kernel's child processes and polls for
 them for up to 29 s, counting dead ones it has not reaped; the resource trackers that a joblib
 sweep on several workers leaves ignore SIGTERM, so such a kernel (chapter 4's) waited 29 s
@@ -90,8 +96,9 @@ PRELOAD = (
     "papermill", "nbclient", "nbformat", "jupyter_client.manager", "tricept_nb.pipeline.run",
 )
 #: The modules whose ``main(argv)`` the server forks, by role: the chapters' runner
-#: (:mod:`tricept_nb.pipeline.run`, which asks for it, so it is named here, not imported).
-RUNNERS = {"run": "tricept_nb.pipeline.run"}
+#: (:mod:`tricept_nb.pipeline.run`, which asks for it, so it is named here, not imported),
+#: pytest and the README check (``--fork``).
+RUNNERS = {"run": "tricept_nb.pipeline.run", "pytest": "pytest", "readme": "tricept_nb.report.readme"}
 #: What the server forks: a kernel (the kernelspec's command) or one of :data:`RUNNERS`.
 ROLES = ("kernel", *RUNNERS)
 
@@ -463,9 +470,10 @@ def serve(command: list[str]) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``--install``: :func:`install`; ``--serve [--] COMMAND...``: :func:`serve`; anything else:
-    a kernel, with ipykernel's arguments (from the server in ``$TRICEPT_KERNEL_SERVER`` if one
-    serves it)."""
+    """``--install``: :func:`install`; ``--serve [--] COMMAND...``: :func:`serve`; ``--fork ROLE
+    [--] ARGS...``: one of :data:`RUNNERS` with ``ARGS`` (from the server if one serves it);
+    anything else: a kernel, with ipykernel's arguments (from the server in
+    ``$TRICEPT_KERNEL_SERVER`` if one serves it)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv == ["--install"]:
         print(f"kernelspec python3 installed in {install()}")
@@ -477,20 +485,45 @@ def main(argv: list[str] | None = None) -> int:
         except _Child as child:
             _FORKED.append(1)
             if child.role in RUNNERS:
-                import importlib
-
-                status = importlib.import_module(RUNNERS[child.role]).main(child.argv)
+                status = _run_role(child.role, child.argv)
                 _FORKED.append(status)
                 return status
             _run_kernel(child.argv)
             _FORKED.append(0)
             return 0
-    else:
-        status = forked("kernel", argv)
-        if status is not None:
-            return status
+    if argv[:1] == ["--fork"]:
+        role, rest = (argv[1], argv[2:]) if len(argv) > 1 else (None, [])
+        if role not in RUNNERS:
+            print(f"--fork ROLE [--] ARGS: ROLE must be one of {sorted(RUNNERS)}, not {role!r}", file=sys.stderr)
+            return 2
+        rest = rest[1:] if rest[:1] == ["--"] else rest
+        status = forked(role, rest)
+        return _run_role(role, rest) if status is None else status
+    status = forked("kernel", argv)
+    if status is not None:
+        return status
     _run_kernel(argv)
     return 0
+
+
+def _run_role(role: str, argv: list[str]) -> int:
+    # RUNNERS[role].main(argv) as ``python -m`` would run it: the working folder first on
+    # sys.path, the exit status of a SystemExit returned.
+    import importlib
+
+    if role != "run":
+        sys.path.insert(0, os.getcwd())
+        sys.argv = [RUNNERS[role], *argv]
+    try:
+        status = importlib.import_module(RUNNERS[role]).main(argv)
+    except SystemExit as done:
+        status = done.code
+    if status is None:
+        return 0
+    if not isinstance(status, int):
+        print(status, file=sys.stderr)
+        return 1
+    return int(status)
 
 
 if __name__ == "__main__":
