@@ -189,13 +189,13 @@ endif
 test-steps: $(LONGEST) test-unit test-browser-check test-book-checks test-outputs test-readme test-lab test-wheel
 
 # make test's unit tests: all of tests/, the wheel's test as a step of its own (test-wheel).
-# They and the README check are forked by the kernel server (FORK: numpy, pandas, scipy and the
-# package already imported: 2-2.6 s of a core saved each); without a server they run as usual.
+# They start in a process of their own, beside chapter 4 from the first second: forked by the
+# kernel server, they would wait, as chapter 4 does, for its imports (one core, about 10 s on a
+# fresh clone, where the bytecode is compiled), with the other core idle.
 UNIT_LATE := tests/test_wheel.py
-FORK = $(BIN)/python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --fork
 test-unit: install
 	$(call begin,unit)
-	@$(ONCE) unit -- $(FORK) pytest -- tests $(addprefix --deselect ,$(UNIT_LATE))
+	@$(ONCE) unit -- $(BIN)/python -m pytest tests $(addprefix --deselect ,$(UNIT_LATE))
 	$(call end,unit)
 
 test-wheel: install
@@ -208,6 +208,9 @@ test-outputs: install
 	@$(ONCE) outputs --input $(BUILD)/notebooks -- $(BIN)/python -m pytest -q -p no:cacheprovider tests/outputs_check.py
 	$(call end,outputs)
 
+# The README check is forked by the kernel server (FORK), with numpy, pandas, scipy and the
+# package imported: 1.9 s of a core instead of 4.5; without a server it runs as usual.
+FORK = $(BIN)/python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --fork
 test-readme: install
 	$(call begin,readme)
 	@$(ONCE) readme --input $(BUILD)/notebooks -- $(FORK) readme -- --check

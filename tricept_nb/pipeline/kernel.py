@@ -40,9 +40,9 @@ refused, as a kernel is; a refused one runs in the requesting process.
 
 **Checks.** ``python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --fork ROLE [--] ARGS``
 runs one of :data:`RUNNERS` so, with ``ARGS`` as its command line: ``pytest`` (as ``python -m
-pytest``) and ``readme`` (the README check), as ``make test`` runs its checks. Each then starts
-with numpy, pandas, scipy, matplotlib and the package imported: the README check takes 1.9 s of
-a core instead of 4.5, the unit tests about 2 s less.
+pytest``) and ``readme`` (the README check, as ``make test`` runs it). Each then starts with
+numpy, pandas, scipy, matplotlib and the package imported: the README check takes 1.9 s of a
+core instead of 4.5, a run of the unit tests about 2 s less.
 
 **Child processes.** At shutdown ipykernel signals the kernel's child processes and polls for
 them for up to 29 s, counting dead ones it has not reaped; the resource trackers that a joblib
