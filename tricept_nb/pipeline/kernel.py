@@ -84,6 +84,9 @@ IMPORT_ENVIRONMENT = ("PYTHON", "OPENBLAS", "GOTO", "NPY_", "NUMPY", "OMP_", "MK
 PRELOAD = (
     "numpy", "scipy.linalg", "scipy.optimize", "scipy.spatial", "scipy.stats", "scipy.interpolate", "pandas",
     "sklearn.base", "sklearn.utils.validation", "sympy", "matplotlib", "threadpoolctl", "joblib", "numba",
+    # What drawing and saving a chapter's figures imports besides pyplot (0.25 s of a core a chapter).
+    "matplotlib.figure", "matplotlib.backends.backend_agg", "mpl_toolkits.mplot3d", "matplotlib._constrained_layout",
+    "matplotlib._tight_bbox", "PIL.PngImagePlugin", "fontTools.ttLib",
     "IPython", "IPython.display", "ipykernel.kernelapp", "ipykernel.ipkernel", "ipykernel.zmqshell",
     "ipykernel.debugger",
     "jupyter_client.session", "myst_nb",
