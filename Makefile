@@ -14,8 +14,15 @@ REPORT := $(BUILD)/notebooks/15_report.ipynb
 # The chapter that takes longest (chapter 4: newrb's neuron-by-neuron fits, about 6 min) starts
 # first, so that it does not run alone at the end; make test's phase table shows each chapter's time.
 LONGEST := $(BUILD)/notebooks/04_rbf.ipynb
-EXECUTED := $(filter $(LONGEST),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))) \
-  $(filter-out $(LONGEST),$(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS)))
+# The other chapters then longest first (by their times in make test's phase table), so that the
+# short ones fill the two job slots at the end and both end together; a chapter not listed here
+# runs after these, the report last.
+BY_LENGTH := 09_forward_kinematics 08_baselines 03_mlp 07_geometry 02_data 13_compiled_speed 11_conditioning \
+  14_motion 12_learning_curves 06_speed 10_what_the_paper_ran 01_kinematics 05_errors
+ALL_EXECUTED := $(patsubst notebooks/%,$(BUILD)/notebooks/%,$(NOTEBOOKS))
+BY_LENGTH_EXECUTED := $(filter $(ALL_EXECUTED),$(patsubst %,$(BUILD)/notebooks/%.ipynb,$(BY_LENGTH)))
+EXECUTED := $(filter $(LONGEST),$(ALL_EXECUTED)) $(BY_LENGTH_EXECUTED) \
+  $(filter-out $(LONGEST) $(BY_LENGTH_EXECUTED),$(ALL_EXECUTED))
 # Tiny matrices: a multithreaded BLAS is slower than one thread on two cores.
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
