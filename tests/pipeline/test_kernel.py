@@ -173,7 +173,7 @@ SERVED = textwrap.dedent(r'''
                              text=True)
     result["runner_refused"] = {"status": refused.returncode, "stderr": refused.stderr}
 
-    # A check forked by the server (make test's unit tests, its README check): pytest, with its
+    # A check forked by the server (--fork, as make test runs its README check): pytest, with its
     # exit status reaching the caller.
     probe_test = folder / "test_probe.py"
     probe_test.write_text("import os, pathlib\n\ndef test_parent():\n"

@@ -585,10 +585,11 @@ def save_figure(fig: Figure, name: str) -> Path:
     path = figures_dir() / f"{name}.png"
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=fig.dpi, bbox_inches="tight", metadata={"Software": None})
+    png = buffer.getvalue()
     # In a notebook run the file lands in place only when the run finishes (provenance).
-    staged_path(path).write_bytes(buffer.getvalue())
+    staged_path(path).write_bytes(png)
     record(name, path)
-    _SAVED[fig] = (path, buffer.getvalue())
+    _SAVED[fig] = (path, png)
     return path
 
 
