@@ -203,6 +203,47 @@ def test_one_pose_at_a_time_gives_the_batchs_bits(geometry, random_poses, passiv
         assert np.array_equal(jacobian(one, geometry, passive_leg=passive_leg), batch_j[i:i + 1])
 
 
+def halving_one_at_a_time(x, step, err_norm, target, geometry, passive_leg, halvings=40, used=None):
+    """Newton's backtracking as the plain loop: each sample's step halved and tried in turn."""
+    trial, res, accepted = x.copy(), np.full(len(x), np.inf), np.zeros(len(x), dtype=bool)
+    for n in range(len(x)):
+        s, tried = step[n].copy(), 0
+        for k in range(halvings):
+            pose = x[n] - s
+            if abs(pose[0]) < np.pi / 2 and abs(pose[1]) < np.pi / 2 and pose[2] > 0:
+                e = inverse_kinematics(pose[np.newaxis], geometry, passive_leg=passive_leg)[0] - target[n]
+                if np.linalg.norm(e[np.newaxis], axis=1)[0] < err_norm[n]:
+                    trial[n], res[n], accepted[n], tried = pose, np.max(np.abs(e)), True, k + 1
+                    break
+            s = s * 0.5
+        if not accepted[n]:
+            res[n] = np.max(np.abs(inverse_kinematics(x[n:n + 1], geometry, passive_leg=passive_leg)[0] - target[n]))
+        if used is not None:
+            used.append(tried)
+    return trial, res, accepted
+
+
+@pytest.mark.parametrize("passive_leg", ["fixed", "rotating"])
+def test_newton_halves_its_steps_as_the_plain_loop_does(random_poses, passive_leg, monkeypatch):
+    # _backtrack tries several halvings at once: the same poses, iterations and residuals, to
+    # the bit, as trying one at a time, on a geometry where a singularity crosses the box (steps
+    # halved dozens of times, samples stuck) and from a start far off.
+    from tricept_nb.robot import kinematics
+
+    g = TriceptGeometry.extremes_fit()
+    q = inverse_kinematics(random_poses[:40], g, passive_leg=passive_leg)
+    runs = {"default start": (q[:10], None), "far start": (q, np.array([0.3, -0.2, 400.0]))}
+    fast = {name: forward_kinematics(q, g, passive_leg=passive_leg, initial=x0) for name, (q, x0) in runs.items()}
+    used = []
+    monkeypatch.setattr(kinematics, "_backtrack", lambda *a, **k: halving_one_at_a_time(*a, **k, used=used))
+    for name, (q, x0) in runs.items():
+        plain = forward_kinematics(q, g, passive_leg=passive_leg, initial=x0)
+        for field in ("poses", "converged", "n_iter", "residual"):
+            assert np.array_equal(getattr(fast[name], field), getattr(plain, field)), (name, field)
+    if passive_leg == "fixed":  # every batch of halvings was exercised
+        assert max(used) > 12 and 0 in used and 1 in used
+
+
 def test_bad_passive_leg_raises():
     with pytest.raises(ValueError, match="passive_leg='tilted' is not a known model"):
         inverse_kinematics([[0, 0, 500.0]], TriceptGeometry.paper_fit(), passive_leg="tilted")

@@ -359,31 +359,70 @@ def _jacobian(x: np.ndarray, geometry: TriceptGeometry, passive_leg: str) -> np.
     return np.einsum("nij,nijk->nik", diff, derivs) / q[:, :, np.newaxis]
 
 
+#: How many halvings of the Newton step :func:`_backtrack` tries at once, in turn, when the full
+#: step fails (then all the rest at once): most samples take the full step or one halving, and a
+#: sample near a singularity may need all 40, where one evaluation of the leg lengths per halving
+#: made most of the cost of its forward kinematics.
+_HALVINGS_AT_ONCE = (3, 8)
+
+
+def _valid(poses: np.ndarray) -> np.ndarray:
+    # Poses inside the region Newton keeps to: |θ|, |ψ| < π/2 and c > 0 (over the last axis).
+    return ~((np.abs(poses[..., :2]) >= ANGLE_LIMIT).any(axis=-1) | (poses[..., 2] <= 0))
+
+
 def _backtrack(x, step, err_norm, target, geometry, passive_leg, halvings: int = 40):
-    # Halve each sample's Newton step until the pose is valid and the error norm drops.
+    # Halve each sample's Newton step until the pose is valid and the error norm drops: the
+    # first of x − step, x − step/2, …, x − step/2^(halvings−1) that is, else x (not moved).
+    # After the full step, the halvings are tried several at once (_HALVINGS_AT_ONCE), each
+    # sample's candidates as rows of one evaluation: every row's leg lengths are computed on
+    # their own, and each step is halved as one halving at a time halves it, so the accepted
+    # pose and its residual are the bits that trying one halving at a time gives
+    # (tests/robot/test_kinematics.py checks it against such a loop).
     trial = x - step
-    accepted = np.zeros(x.shape[0], dtype=bool)
-    res = np.full(x.shape[0], np.inf)
-    for _ in range(halvings):
-        todo = ~accepted
-        valid = ~((np.abs(trial[:, :2]) >= ANGLE_LIMIT).any(axis=1) | (trial[:, 2] <= 0))
-        check = todo & valid
-        if check.any():
-            e = _inverse(trial[check], geometry, passive_leg) - target[check]
-            better = np.linalg.norm(e, axis=1) < err_norm[check]
-            rows = np.flatnonzero(check)[better]
-            accepted[rows] = True
-            res[rows] = np.max(np.abs(e[better]), axis=1)
-        todo = ~accepted
-        if not todo.any():
-            break
-        step[todo] *= 0.5
-        trial[todo] = x[todo] - step[todo]
-    stuck = ~accepted
-    trial[stuck] = x[stuck]
-    if stuck.any():
-        e = _inverse(x[stuck], geometry, passive_leg) - target[stuck]
-        res[stuck] = np.max(np.abs(e), axis=1)
+    n = x.shape[0]
+    accepted = np.zeros(n, dtype=bool)
+    res = np.full(n, np.inf)
+    check = _valid(trial)
+    if check.any():
+        e = _inverse(trial[check], geometry, passive_leg) - target[check]
+        better = np.linalg.norm(e, axis=1) < err_norm[check]
+        rows = np.flatnonzero(check)[better]
+        accepted[rows] = True
+        res[rows] = np.max(np.abs(e[better]), axis=1)
+    if accepted.all():
+        return trial, res, accepted
+    todo = np.flatnonzero(~accepted)
+    trial[todo] = x[todo]  # stuck, unless a halving below is accepted
+    scaled = step[todo] * 0.5  # step / 2^k of the samples still to do
+    k, chunk = 1, 0
+    while k < halvings and todo.size:
+        m = halvings - k if chunk >= len(_HALVINGS_AT_ONCE) else min(_HALVINGS_AT_ONCE[chunk], halvings - k)
+        chunk += 1
+        steps = np.empty((m, todo.size, 3))
+        steps[0] = scaled
+        for j in range(1, m):
+            steps[j] = steps[j - 1] * 0.5
+        candidates = x[todo] - steps  # (halvings, samples, 3)
+        valid = _valid(candidates)
+        better = np.zeros(valid.shape, dtype=bool)
+        worst = np.full(valid.shape, np.inf)
+        if valid.any():
+            e = _inverse(candidates[valid], geometry, passive_leg) - np.broadcast_to(target[todo], steps.shape)[valid]
+            better[valid] = np.linalg.norm(e, axis=1) < np.broadcast_to(err_norm[todo], valid.shape)[valid]
+            worst[valid] = np.max(np.abs(e), axis=1)
+        hit = better.any(axis=0)
+        first = np.argmax(better, axis=0)[hit]
+        rows = todo[hit]
+        trial[rows] = candidates[first, hit]
+        res[rows] = worst[first, hit]
+        accepted[rows] = True
+        scaled = steps[-1, ~hit] * 0.5
+        todo = todo[~hit]
+        k += m
+    if todo.size:  # stuck: not moved
+        e = _inverse(x[todo], geometry, passive_leg) - target[todo]
+        res[todo] = np.max(np.abs(e), axis=1)
     return trial, res, accepted
 
 
