@@ -136,6 +136,8 @@ nbval-%: FORCE
 # Render the executed notebooks from build/notebooks (run `make notebooks` first). The book is
 # built from scratch, unless its last build succeeded from the same sources: every file under
 # book/ (the executed chapters copied in), the package (autodoc), the environment and the flags.
+# Under make test it is forked by the kernel server (FORK), with the package and its libraries
+# imported, as autodoc imports them: 18.5 s instead of 23-26, the same HTML; alone, as usual.
 BOOK_STAMP := book/_build/.sources.sha256
 book-render: install
 	@test -n "$$(ls $(BUILD)/notebooks/*.ipynb 2>/dev/null)" || { echo "no executed notebooks: run make notebooks"; exit 1; }
@@ -145,7 +147,7 @@ book-render: install
 	    -o -type f -print | LC_ALL=C sort | xargs sha256sum; sha256sum environment.txt constraints.txt pyproject.toml; } | sha256sum); \
 	if [ -z "$(RERUN)" ] && [ "$$(cat $(BOOK_STAMP) 2>/dev/null)" = "$$key" ]; then \
 	  echo "book: built from the same sources before, not built again (RERUN=1 rebuilds)"; \
-	else rm -rf book/_build && $(BIN)/jupyter-book build book $(JB_FLAGS) && echo "$$key" > $(BOOK_STAMP); fi
+	else rm -rf book/_build && $(FORK) book -- build book $(JB_FLAGS) && echo "$$key" > $(BOOK_STAMP); fi
 
 book: notebooks
 	@$(MAKE) --no-print-directory book-render JB_FLAGS=--quiet

@@ -256,9 +256,12 @@ def test_fork_names_its_roles(capsys, monkeypatch):
     monkeypatch.setattr(sys, "argv", list(sys.argv))  # the role's command line, as python -m sets it
     monkeypatch.setattr(sys, "path", list(sys.path))
     assert kernel.main(["--fork", "shell"]) == 2
-    assert "ROLE must be one of ['pytest', 'readme', 'run'], not 'shell'" in capsys.readouterr().err
+    assert "ROLE must be one of ['book', 'pytest', 'readme', 'run'], not 'shell'" in capsys.readouterr().err
     # Without a server the role runs in this process, with its own exit status.
     assert kernel.main(["--fork", "readme", "--", "--nope"]) == 2
+    capsys.readouterr()
+    assert kernel.main(["--fork", "book", "--", "--version"]) == 0  # jupyter-book's click command line
+    assert "Jupyter Book" in capsys.readouterr().out
 
 
 def test_forked_refuses_bad_input_and_needs_a_server(monkeypatch):

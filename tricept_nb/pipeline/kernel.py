@@ -40,9 +40,11 @@ refused, as a kernel is; a refused one runs in the requesting process.
 
 **Checks.** ``python -Xfrozen_modules=off -m tricept_nb.pipeline.kernel --fork ROLE [--] ARGS``
 runs one of :data:`RUNNERS` so, with ``ARGS`` as its command line: ``pytest`` (as ``python -m
-pytest``) and ``readme`` (the README check, as ``make test`` runs it). Each then starts with
-numpy, pandas, scipy, matplotlib and the package imported: the README check takes 1.9 s of a
-core instead of 4.5, a run of the unit tests about 2 s less.
+pytest``), ``readme`` (the README check, as ``make test`` runs it) and ``book`` (``jupyter-book``,
+as ``make test`` builds the book). Each then starts with numpy, pandas, scipy, matplotlib and the
+package imported: the README check takes 1.9 s of a core instead of 4.5, a run of the unit tests
+about 2 s less, and the book's build, whose API page imports every module of the package, 18.5 s
+instead of 23-26 (the same HTML, file for file).
 
 **Child processes.** At shutdown ipykernel signals the kernel's child processes and polls for
 them for up to 29 s, counting dead ones it has not reaped; the resource trackers that a joblib
@@ -100,8 +102,9 @@ PRELOAD = (
 )
 #: The modules whose ``main(argv)`` the server forks, by role: the chapters' runner
 #: (:mod:`tricept_nb.pipeline.run`, which asks for it, so it is named here, not imported),
-#: pytest and the README check (``--fork``).
-RUNNERS = {"run": "tricept_nb.pipeline.run", "pytest": "pytest", "readme": "tricept_nb.report.readme"}
+#: pytest, the README check and the book's build (``jupyter-book``) (``--fork``).
+RUNNERS = {"run": "tricept_nb.pipeline.run", "pytest": "pytest", "readme": "tricept_nb.report.readme",
+           "book": "jupyter_book.cli.main"}
 #: What the server forks: a kernel (the kernelspec's command) or one of :data:`RUNNERS`.
 ROLES = ("kernel", *RUNNERS)
 
