@@ -796,6 +796,7 @@ NO_INPUT = {
                  "Erratum", "errata", "errata_table", "errata_markdown"},
     "cache": {"code_fingerprint", "library_versions", "numeric_environment", "CacheWarning", "LIBRARIES"},
     "provenance": {"current_context", "read_manifest", "commit", "finish", "discard"},
+    "threads": {"one_blas_thread"},
     "experiments": {"Split", "RunResult", "SECTION_4_4_CLAIMS", "RBF_VARIANTS"},
     "report": {"chapter_results", "figure_manifest_markdown", "BADGES", "rule_markdown", "HEADLINE", "FITTED_CELLS",
                "MSE_USED", "SUMMARY_GROUPS", "BREAKPOINT_EPOCHS"},

@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 from sklearn.utils.validation import check_is_fitted
-from threadpoolctl import threadpool_limits
 
+from ..pipeline.threads import one_blas_thread
 from ..validation import ParameterTypeError, check_choice, check_count, check_estimator_params
 from .base import MultiOutputRegressor, check_predict_data
 
@@ -344,7 +344,7 @@ class LMRegressor(MultiOutputRegressor):
         w2 = rng.uniform(-1.0, 1.0, (self._n_out, self.hidden_layer_size))
         b2 = rng.uniform(-1.0, 1.0, self._n_out)
         w = np.concatenate([w1.ravel(), b1, w2.ravel(), b2])
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             self._train(w, xn[train], tn[train], xn[val], tn[val])
         return self
 

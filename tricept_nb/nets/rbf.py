@@ -36,8 +36,8 @@ import scipy.linalg
 from numba import njit
 from scipy.spatial.distance import cdist
 from sklearn.utils.validation import check_is_fitted
-from threadpoolctl import threadpool_limits
 
+from ..pipeline.threads import one_blas_thread
 from ..validation import (
     MAX_SAMPLES,
     check_array,
@@ -221,7 +221,7 @@ class NewRBRegressor(MultiOutputRegressor):
         """Grow the network on ``X`` (n_samples, n_features) and ``y``."""
         self._check_params()
         X, t = self._validate_fit_data(X, y)
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             self._grow(X, t)
         return self
 

@@ -1,5 +1,5 @@
 """The machinery under the chapters: where outputs go, the result cache, figure provenance, the
-notebook runner, wall-clock timing. Imports nothing of the package but :mod:`tricept_nb.validation`.
+notebook runner, the BLAS threads, wall-clock timing. Imports nothing of the package but :mod:`tricept_nb.validation`.
 """
 
 from .._lazy import attach
@@ -16,6 +16,9 @@ __all__, __getattr__, __dir__ = attach(__name__, {
     ],
     "provenance": [
         "commit", "current_context", "discard", "finish", "read_manifest", "record", "set_context", "staged_path"
+    ],
+    "threads": [
+        "one_blas_thread"
     ],
     "timing": [
         "MAX_REPEAT", "best_time"

@@ -14,7 +14,6 @@ import numpy as np
 import pandas as pd
 from sklearn.base import BaseEstimator, RegressorMixin
 from sklearn.utils.validation import check_is_fitted
-from threadpoolctl import threadpool_limits
 
 from ..nets.base import check_fit_data, check_predict_data
 from ..nets.mlp import LMRegressor
@@ -22,6 +21,7 @@ from ..nets.rbf import NewRBRegressor
 from ..paper.data import make_dataset
 from ..paper.printed import N_SAMPLES
 from ..paper.workspace import random_workspace_poses
+from ..pipeline.threads import one_blas_thread
 from ..robot.geometry import check_preset
 from ..robot.kinematics import inverse_kinematics
 from ..validation import check_choice, check_count, check_int, check_real, check_seed
@@ -113,7 +113,7 @@ def compare_baselines(geometry_preset: str, seed: int = 0, n_box: int = 20000,
     box_in = split.x_scaler.transform(box)
     rows = []
     for name, model in baseline_models(seed).items():
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             start = time.perf_counter()
             model.fit(split.x_train, split.y_train)
             fit_s = time.perf_counter() - start

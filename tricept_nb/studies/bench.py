@@ -8,10 +8,10 @@ thread (tiny matrices run faster that way on two cores).
 from __future__ import annotations
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from ..nets.mlp import DENSE_SUMMATIONS, DenseLMRegressor, LMRegressor
 from ..nets.rbf import NewRBRegressor
+from ..pipeline.threads import one_blas_thread
 from ..pipeline.timing import MAX_REPEAT as _MAX_REPEAT
 from ..pipeline.timing import best_time
 from ..validation import check_array, check_int, check_real
@@ -42,7 +42,7 @@ def lm_vs_scipy(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int 
     tn = (y - start.y_min_) * start.y_scale_ - 1.0
 
     def scipy_lm():
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             return least_squares(
                 lambda w: start.errors_and_jacobian(w, xn, tn, False)[0].ravel(),
                 start.weights_.copy(), jac=lambda w: start.errors_and_jacobian(w, xn, tn)[1].copy(),
@@ -132,7 +132,7 @@ def lm_vs_gram(x: np.ndarray, y: np.ndarray, *, epochs: int = 222, hidden: int =
     _, jac = start.errors_and_jacobian(start.weights_, xn, tn)
 
     def gram():
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             for _ in range(epochs):
                 jac.T @ jac
 

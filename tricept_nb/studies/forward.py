@@ -12,13 +12,13 @@ import time
 
 import numpy as np
 import pandas as pd
-from threadpoolctl import threadpool_limits
 
 from ..nets.mlp import LMRegressor
 from ..nets.rbf import NewRBRegressor
 from ..paper.printed import N_SAMPLES
 from ..paper.trajectory import minmax_scaler
 from ..paper.workspace import random_workspace_poses
+from ..pipeline.threads import one_blas_thread
 from ..robot.geometry import TriceptGeometry, check_geometry, check_preset
 from ..robot.kinematics import check_poses, forward_kinematics, inverse_kinematics, jacobian
 from ..validation import ParameterTypeError, check_count, check_seed
@@ -52,7 +52,7 @@ def newton_summary(geometry: TriceptGeometry, poses: np.ndarray, *, initial=None
         if len(initial) != len(poses):
             raise ValueError(f"initial has {len(initial)} rows but poses has {len(poses)}")
     q = inverse_kinematics(poses, geometry)
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         t_batch, res = _timed(lambda: forward_kinematics(q, geometry, initial=initial))
         single_init = None if initial is None else np.asarray(initial)[:n_single]
         t_single, _ = _timed(lambda: [

@@ -21,12 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
-from threadpoolctl import threadpool_limits
 
 from ..nets.rbf import NEWRB_PARAMS, NewRBRegressor, radbas_design, solve_output_layer
 from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS
 from ..paper.printed import RBF
 from ..paper.verdicts import BAND, DIFFERS, REPRODUCED, band_side, band_verdict
+from ..pipeline.threads import one_blas_thread
 from ..validation import (
     check_choice,
     check_count,
@@ -114,7 +114,7 @@ def rounding_draw(df: pd.DataFrame, normalized: bool, seed: int, draw: int, *, n
     x, y = split.x_train[order], split.y_train[order]
     key = {"data": "normalized" if normalized else "real", "seed": seed, "draw": int(draw)}
     runs, picks = [], []
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         for variant in _FITTED:
             # Only the counts of ``at`` are read: the output layer is solved there alone (the
             # same networks, to the bit).

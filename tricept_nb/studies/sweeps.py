@@ -25,9 +25,9 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 from joblib import Parallel, delayed, parallel_config
-from threadpoolctl import threadpool_limits
 
 from ..paper.data import INPUT_COLUMNS, TARGET_COLUMNS
+from ..pipeline.threads import one_blas_thread
 from ..validation import ParameterTypeError, check_choice, check_dataframe, check_int, check_int_sequence
 from .experiments import RunResult, run_seeds
 
@@ -68,7 +68,7 @@ def _check_tasks(tasks) -> list[dict]:
 
 def _call(func: Callable, kwargs: dict):
     # One BLAS thread in every worker and in the serial path alike: the same summation order.
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         return func(**kwargs)
 
 
