@@ -161,18 +161,20 @@ def _deflated_in_python(p, w, weight, t):
     return np.array(out), np.array(pp), np.array(pd)
 
 
-def test_the_deflation_is_row_order_sums_of_rounded_operations():
+@pytest.mark.parametrize(("n_rows", "n_out"), [(57, 3), (56, 3), (57, 2), (56, 1)])
+def test_the_deflation_is_row_order_sums_of_rounded_operations(n_rows, n_out):
     # The compiled deflation gives, to the bit, the plain loops above: no fused multiply-add
     # and no reassociated sum, on any CPU (two panels, the second partly padding, and a
-    # weight per distinct row as a dwelling trajectory gives).
+    # weight per distinct row as a dwelling trajectory gives). Three targets take the rows
+    # two at a time, an odd count leaving one; other counts one at a time.
     from tricept_nb.nets import rbf
 
     rng = np.random.default_rng(11)
-    p = rng.uniform(0.0, 1.0, (57, 45))
+    p = rng.uniform(0.0, 1.0, (n_rows, 45))
     p[:, 30] = p[:, 7]
     w = p[:, 7].copy()
-    weight = rng.integers(1, 5, 57).astype(float)
-    t = rng.normal(size=(57, 3))
+    weight = rng.integers(1, 5, n_rows).astype(float)
+    t = rng.normal(size=(n_rows, n_out))
     panels = rbf._panelled(p)
     pp, pd_ = rbf._sweep(panels, w, weight, t, 45)
     deflated = np.column_stack([rbf._column(panels, j) for j in range(45)])

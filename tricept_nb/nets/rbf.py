@@ -417,16 +417,18 @@ def _sweep_loops(p, w, ww, deflate, weight, t, pp, pd_, a):  # pragma: no cover 
     # Per panel k: a_j = (Σ_i weight_i w_i P_ij) / ww for its columns, then
     # row by row P_ij ← P_ij − w_i a_j and the sums of PP_j (into pp) and (Pᵀd)_js (into
     # pd_[k, s]). Without deflate, a is 0 and w is 0: P_ij − 0 is P_ij.
+    # For three targets (the leg lengths, or a pose), the rows are taken two at a time into
+    # accumulators of the panel's width, each sum still growing by row i, then row i + 1: half
+    # the loads and stores of the accumulators, the same operations in the same order.
     n_panels, n_rows, width = p.shape
     n_out = t.shape[1]
+    ak = np.empty(width)
+    qk = np.empty(width)
+    d0, d1, d2 = np.empty(width), np.empty(width), np.empty(width)
+    dk = np.empty((n_out, width))
     for k in range(n_panels):
         panel = p[k]
-        ak = a[k * width:(k + 1) * width]
-        qk = pp[k * width:(k + 1) * width]
-        dk = pd_[k]
         ak[:] = 0.0
-        qk[:] = 0.0
-        dk[:, :] = 0.0
         if deflate:
             for i in range(n_rows):
                 m = weight[i] * w[i]
@@ -435,16 +437,54 @@ def _sweep_loops(p, w, ww, deflate, weight, t, pp, pd_, a):  # pragma: no cover 
                     ak[j] += m * row[j]
             for j in range(width):
                 ak[j] /= ww
-        for i in range(n_rows):
-            row = panel[i]
-            wi = w[i]
-            g = weight[i]
-            for j in range(width):
-                v = row[j] - wi * ak[j]
-                row[j] = v
-                qk[j] += (v * v) * g
-            for s in range(n_out):
-                u = t[i, s]
-                ds = dk[s]
+        qk[:] = 0.0
+        if n_out == 3:
+            d0[:] = 0.0
+            d1[:] = 0.0
+            d2[:] = 0.0
+            i = 0
+            while i + 1 < n_rows:
+                r0, r1 = panel[i], panel[i + 1]
+                w0, w1, g0, g1 = w[i], w[i + 1], weight[i], weight[i + 1]
+                a0, a1, a2 = t[i, 0], t[i, 1], t[i, 2]
+                b0, b1, b2 = t[i + 1, 0], t[i + 1, 1], t[i + 1, 2]
                 for j in range(width):
-                    ds[j] += row[j] * u
+                    x = ak[j]
+                    v = r0[j] - w0 * x
+                    u = r1[j] - w1 * x
+                    r0[j] = v
+                    r1[j] = u
+                    qk[j] = (qk[j] + (v * v) * g0) + (u * u) * g1
+                    d0[j] = (d0[j] + v * a0) + u * b0
+                    d1[j] = (d1[j] + v * a1) + u * b1
+                    d2[j] = (d2[j] + v * a2) + u * b2
+                i += 2
+            if i < n_rows:
+                r0, w0, g0 = panel[i], w[i], weight[i]
+                a0, a1, a2 = t[i, 0], t[i, 1], t[i, 2]
+                for j in range(width):
+                    v = r0[j] - w0 * ak[j]
+                    r0[j] = v
+                    qk[j] += (v * v) * g0
+                    d0[j] += v * a0
+                    d1[j] += v * a1
+                    d2[j] += v * a2
+            dk[0], dk[1], dk[2] = d0, d1, d2
+        else:
+            dk[:, :] = 0.0
+            for i in range(n_rows):
+                row = panel[i]
+                wi = w[i]
+                g = weight[i]
+                for j in range(width):
+                    v = row[j] - wi * ak[j]
+                    row[j] = v
+                    qk[j] += (v * v) * g
+                for s in range(n_out):
+                    u = t[i, s]
+                    ds = dk[s]
+                    for j in range(width):
+                        ds[j] += row[j] * u
+        a[k * width:(k + 1) * width] = ak
+        pp[k * width:(k + 1) * width] = qk
+        pd_[k] = dk
