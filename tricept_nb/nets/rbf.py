@@ -73,6 +73,12 @@ def radbas_design(X: np.ndarray, centres: np.ndarray, spread: float) -> np.ndarr
     if X.shape[1] != centres.shape[1]:
         raise ValueError(f"centres have {centres.shape[1]} features but X has {X.shape[1]}")
     spread = check_real(spread, "spread", minimum=0.0, exclusive_minimum=True)
+    return _radbas(X, centres, spread)
+
+
+def _radbas(X: np.ndarray, centres: np.ndarray, spread: float) -> np.ndarray:
+    # radbas_design of checked arguments. Each entry is computed on its own, from its sample and
+    # its centre alone: the rows of a subset of X get the bits of those rows of the whole.
     return np.exp(-(cdist(X, centres) * (RADBAS_HALF / spread)) ** 2)
 
 
@@ -282,9 +288,10 @@ class NewRBRegressor(MultiOutputRegressor):
             taken[pick] += 1
             used.append(int(np.flatnonzero(members == pick)[taken[pick] - 1]))
             scores.append(float(score[pick]))
-            # The new neuron's column only: each entry of the design is computed on its own, so
-            # appending it gives the matrix radbas_design(X, X[used]) gives, bit for bit.
-            design = np.hstack([design, radbas_design(X, X[used[-1:]], self.spread)])
+            # The new neuron's column only, at the distinct rows, then at every row from its
+            # distinct row: each entry of the design is computed on its own, so appending it
+            # gives the matrix radbas_design(X, X[used]) gives, bit for bit.
+            design = np.hstack([design, _radbas(rows, X[used[-1:]], self.spread)[members]])
             if solve_at is None or len(used) in solve_at or step == n_steps - 1:
                 solved = _solved(design, t, self.solver)
             else:
