@@ -346,6 +346,16 @@ def test_the_panel_width_changes_no_bit(selection, monkeypatch):
     assert len(set(bits.values())) == 1
 
 
+def test_the_candidate_matrix_is_built_panel_by_panel_as_the_whole_design():
+    # Each panel's radbas is computed on its own centres: the bits of the whole design, panelled
+    # (a row count that leaves the last panel partly padding with zeros).
+    from tricept_nb.nets import rbf
+
+    x, _ = _well_conditioned(6, 2 * rbf._PANEL + 7)
+    whole = rbf._panelled(radbas_design(x, x, 0.7))
+    assert rbf._panelled_radbas(x, 0.7).tobytes() == whole.tobytes()
+
+
 def test_the_output_layer_is_solved_on_the_whole_design():
     # The design grows by one column per neuron: after k neurons it is radbas_design of the k
     # centres, to the bit, and so are the output layer and the MSE solved on it.

@@ -370,7 +370,7 @@ def _candidates(rows: np.ndarray, spread: float, weight: np.ndarray, t_sum: np.n
     key = hashlib.sha256(b"".join(np.ascontiguousarray(a).tobytes() for a in (rows, weight, t_sum))
                          + repr((rows.shape, t_sum.shape, float(spread), _PANEL)).encode()).digest()
     if not _LAST_CANDIDATES or _LAST_CANDIDATES[0] != key:
-        p = _panelled(radbas_design(rows, rows, spread))
+        p = _panelled_radbas(rows, spread)
         _LAST_CANDIDATES[:] = [key, p, *_sweep(p, None, weight, t_sum, len(rows))]
     _, p, pp, pd_ = _LAST_CANDIDATES
     return p.copy(), pp.copy(), pd_.copy()
@@ -384,6 +384,20 @@ def _panelled(p: np.ndarray) -> np.ndarray:
     padded = np.zeros((n_rows, n_panels * _PANEL))
     padded[:, :n] = p
     return np.ascontiguousarray(padded.reshape(n_rows, n_panels, _PANEL).transpose(1, 0, 2))
+
+
+def _panelled_radbas(rows: np.ndarray, spread: float) -> np.ndarray:
+    # _panelled(radbas_design(rows, rows, spread)), one panel at a time: a panel's columns are
+    # the radbas of its candidate centres at every row, each entry computed as the whole
+    # matrix computes it (the same bits), without the whole matrix and its two copies (for
+    # chapter 9's 4 818 rows, 186 MB each).
+    n_rows = len(rows)
+    n_panels = -(-n_rows // _PANEL)
+    p = np.zeros((n_panels, n_rows, _PANEL))
+    for k in range(n_panels):
+        centres = rows[k * _PANEL:(k + 1) * _PANEL]
+        p[k, :, :len(centres)] = _radbas(rows, centres, spread)
+    return p
 
 
 def _column(p: np.ndarray, j: int) -> np.ndarray:
