@@ -232,7 +232,7 @@ test-book-render: install
 
 test-lab: install
 	$(call begin,lab)
-	@$(if $(CHROMIUM),$(ONCE) lab --stat $(CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
+	@$(if $(LAB_CHROMIUM),CHROMIUM="$(LAB_CHROMIUM)" $(ONCE) lab --stat $(LAB_CHROMIUM) --,) $(BIN)/python -m pytest -q -p no:cacheprovider tests/lab_check.py
 	$(call end,lab)
 
 test-book-checks: install
@@ -255,10 +255,14 @@ book-checks: install
 # Every page of the built book in headless Chromium, offline, at 1280 px (tests/browser_check.py):
 # MathJax and JavaScript errors, requests off the machine, broken images, cut-off equations and
 # tables, the report's verdicts on screen. Screenshots of every page go to build/screenshots/.
-CHROMIUM ?= $(shell for c in chromium chromium-browser google-chrome; do command -v $$c && break; done)
+# Chromium's headless shell first where installed (tests/browser_check.py: BROWSERS), a quarter
+# less CPU for the same pages; the JupyterLab check prefers the browser itself.
+CHROMIUM ?= $(shell for c in chromium-headless-shell chromium chromium-browser google-chrome; do command -v $$c && break; done)
+LAB_CHROMIUM ?= $(if $(filter command line environment,$(origin CHROMIUM)),$(CHROMIUM),$(shell \
+  for c in chromium chromium-browser google-chrome chromium-headless-shell; do command -v $$c && break; done))
 browser-check: install
 	@if [ -z "$(CHROMIUM)" ]; then \
-	  echo "make test: browser checks SKIPPED: no Chromium on PATH. Get them with 'apt-get install chromium'" \
+	  echo "make test: browser checks SKIPPED: no Chromium on PATH. Get them with 'apt-get install chromium chromium-headless-shell'" \
 	    "(Debian/Ubuntu) or 'make test CHROMIUM=/path/to/chromium'."; \
 	else CHROMIUM="$(CHROMIUM)" $(BROWSER_CHECK); fi
 

@@ -9,9 +9,10 @@ without a description (its alt text, not its file name) or a caption with its do
 below it, and, on the reproduction report, a verdict cell that is not on screen or, on a
 phone, not on the line of its item. The landing page's count of each verdict must be the
 number of report rows that carry it. A full-page screenshot of every page at each width goes
-to ``build/screenshots/`` (``NAME.png`` at 1280 px, ``NAME-390px.png`` at 390 px). Chromium is
-driven over the DevTools protocol on a pipe, so nothing but the browser itself is needed;
-without one, the checks are skipped with a message saying how to get them.
+to ``build/screenshots/`` (``NAME.png`` at 1280 px, ``NAME-390px.png`` at 390 px). Chromium (its
+headless shell where installed, :data:`BROWSERS`) is driven over the DevTools protocol on a pipe,
+so nothing but the browser itself is needed; without one, the checks are skipped with a message
+saying how to get them.
 """
 
 from __future__ import annotations
@@ -34,7 +35,13 @@ SHOTS = ROOT / "build" / "screenshots"
 WIDTH, HEIGHT = 1280, 900
 # A desktop, and a phone (an iPhone 12 to 15's CSS width) with its taller screen.
 SCREENS = {1280: 900, 390: 844}
-INSTALL_HINT = "install Chromium (Debian: apt-get install chromium) or set CHROMIUM=/path/to/chromium"
+INSTALL_HINT = ("install Chromium (Debian: apt-get install chromium chromium-headless-shell) or set "
+                "CHROMIUM=/path/to/chromium")
+#: The browsers tried in turn. Debian's headless shell (the old headless mode, split off from
+#: Chromium 132 on) is the same Blink and V8 without the browser's user interface: the check
+#: of the 23 pages at both widths took 51-59 core-seconds in it against 70 in Chromium, with the
+#: same findings.
+BROWSERS = ("chromium-headless-shell", "chromium", "chromium-browser", "google-chrome", "chrome")
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--disable-extensions", "--disable-default-apps", "--mute-audio", "--hide-scrollbars",
@@ -42,12 +49,12 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
 LOCAL_SCHEMES = ("file:", "data:", "blob:", "about:", "chrome-error:")
 
 
-def find_chromium() -> str | None:
-    """The Chromium binary: ``$CHROMIUM``, else the first of the usual names on PATH."""
+def find_chromium(names=BROWSERS) -> str | None:
+    """The Chromium binary: ``$CHROMIUM``, else the first of ``names`` on PATH."""
     named = os.environ.get("CHROMIUM")
     if named:
         return shutil.which(named) or (named if os.access(named, os.X_OK) else None)
-    for name in ("chromium", "chromium-browser", "google-chrome", "chrome"):
+    for name in names:
         if shutil.which(name):
             return shutil.which(name)
     return None

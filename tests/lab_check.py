@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from browser_check import INSTALL_HINT, Browser, find_chromium
+from browser_check import BROWSERS, INSTALL_HINT, Browser, find_chromium
 
 import tricept_nb as tn
 
@@ -92,7 +92,8 @@ def _processes_with(marker: bytes) -> list[int]:
 
 @pytest.fixture
 def chromium() -> str:
-    binary = find_chromium()
+    # JupyterLab in the browser itself (its headless shell as a last resort): a reader's.
+    binary = find_chromium((*BROWSERS[1:], BROWSERS[0]))
     if binary is None:
         if os.environ.get("CI"):  # .ci/run installs it: a skip there would hide the test
             pytest.fail(f"no Chromium in CI: {INSTALL_HINT}")
