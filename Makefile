@@ -257,9 +257,10 @@ book-checks: install
 # tables, the report's verdicts on screen. Screenshots of every page go to build/screenshots/.
 # Chromium's headless shell first where installed (tests/browser_check.py: BROWSERS), a quarter
 # less CPU for the same pages; the JupyterLab check prefers the browser itself.
-CHROMIUM ?= $(shell for c in chromium-headless-shell chromium chromium-browser google-chrome; do command -v $$c && break; done)
-LAB_CHROMIUM ?= $(if $(filter command line environment,$(origin CHROMIUM)),$(CHROMIUM),$(shell \
-  for c in chromium chromium-browser google-chrome chromium-headless-shell; do command -v $$c && break; done))
+first_on_path = $(shell for c in $(1); do command -v $$c && break; done)
+CHROMIUM ?= $(call first_on_path,chromium-headless-shell chromium chromium-browser google-chrome)
+LAB_BROWSERS = chromium chromium-browser google-chrome chromium-headless-shell
+LAB_CHROMIUM ?= $(if $(filter command line environment,$(origin CHROMIUM)),$(CHROMIUM),$(call first_on_path,$(LAB_BROWSERS)))
 browser-check: install
 	@if [ -z "$(CHROMIUM)" ]; then \
 	  echo "make test: browser checks SKIPPED: no Chromium on PATH. Get them with 'apt-get install chromium chromium-headless-shell'" \

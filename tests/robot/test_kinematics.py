@@ -233,11 +233,12 @@ def test_newton_halves_its_steps_as_the_plain_loop_does(random_poses, passive_le
     g = TriceptGeometry.extremes_fit()
     q = inverse_kinematics(random_poses[:40], g, passive_leg=passive_leg)
     runs = {"default start": (q[:10], None), "far start": (q, np.array([0.3, -0.2, 400.0]))}
-    fast = {name: forward_kinematics(q, g, passive_leg=passive_leg, initial=x0) for name, (q, x0) in runs.items()}
+    fast = {name: forward_kinematics(legs, g, passive_leg=passive_leg, initial=x0)
+            for name, (legs, x0) in runs.items()}
     used = []
     monkeypatch.setattr(kinematics, "_backtrack", lambda *a, **k: halving_one_at_a_time(*a, **k, used=used))
-    for name, (q, x0) in runs.items():
-        plain = forward_kinematics(q, g, passive_leg=passive_leg, initial=x0)
+    for name, (legs, x0) in runs.items():
+        plain = forward_kinematics(legs, g, passive_leg=passive_leg, initial=x0)
         for field in ("poses", "converged", "n_iter", "residual"):
             assert np.array_equal(getattr(fast[name], field), getattr(plain, field)), (name, field)
     if passive_leg == "fixed":  # every batch of halvings was exercised
