@@ -45,10 +45,13 @@ __all__ = ["N_DRAWS", "N_JOBS", "QUANTILES", "row_order", "rounding_draw", "roun
            "repeat_pick_sentence", "draws_phrase", "PAPER_AT"]
 
 #: Row orders per seed besides the rows as given: 5 seeds × 21 orders is 105 runs per variant
-#: and kind of data (about 90 core-seconds in all, 0.4 s per run of the three fitted selections).
+#: and kind of data (0.13-0.3 s a run of the three fitted selections, by the machine).
 N_DRAWS = 20
 #: Workers of the study as the chapters and the report run it (the results do not depend on it).
-N_JOBS = 2
+#: One: the study runs in the calling process. Chapter 4 with two workers ends sooner on an idle
+#: two-core machine (36-41 s against 49-53 s) but takes 57-65 core-seconds against 49-53, its
+#: workers' start-up included. Under ``make test`` the other core is never idle.
+N_JOBS = 1
 #: The band a printed value must lie in to count as inside the distribution.
 QUANTILES = BAND
 #: The neuron counts at which the paper prints an MSE (20 normalized, 14 real) and its maximum.
