@@ -161,15 +161,19 @@ def test_cli_skips_a_run_from_the_same_inputs(tiny_notebook, tmp_path, capsys, m
     assert main([str(tmp_path / "missing.ipynb"), str(out), "--skip-unchanged"]) == 2
 
 
-def test_a_kernel_slow_to_exit_finishes_its_exit_handlers(tmp_path):
+def test_a_kernel_slow_to_exit_finishes_its_exit_handlers(tmp_path, monkeypatch):
     # A chapter's figures are committed by the kernel's exit handler: a kernel that takes longer
-    # to exit than jupyter_client's 5 s (joblib workers to stop on a loaded machine) must not be
-    # killed before it has run.
+    # to exit than jupyter_client's wait (5 s; joblib workers to stop on a loaded machine) must
+    # not be killed before it has run. That wait is cut to 1 s here, so that the handler's 2.5 s
+    # outlast it without the test sleeping 7 s: a manager that kept the library's wait kills it.
+    from jupyter_client.manager import KernelManager
+
+    monkeypatch.setattr(KernelManager.class_traits()["shutdown_wait_time"], "default_value", 1.0)
     marker = tmp_path / "exited"
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell(
         "import atexit, time\n"
-        f"atexit.register(lambda: (time.sleep(7), open({str(marker)!r}, 'w').write('ok')))")]
+        f"atexit.register(lambda: (time.sleep(2.5), open({str(marker)!r}, 'w').write('ok')))")]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     path = tmp_path / "slow.ipynb"
     nbformat.write(nb, path)
