@@ -50,7 +50,8 @@ N_DRAWS = 20
 #: Workers of the study as the chapters and the report run it (the results do not depend on it).
 #: One: the study runs in the calling process. Chapter 4 with two workers ends sooner on an idle
 #: two-core machine (36-41 s against 49-53 s) but takes 57-65 core-seconds against 49-53, its
-#: workers' start-up included. Under ``make test`` the other core is never idle.
+#: workers' start-up included. Under ``make test`` the unit tests and the next chapters take the
+#: other core.
 N_JOBS = 1
 #: The band a printed value must lie in to count as inside the distribution.
 QUANTILES = BAND
