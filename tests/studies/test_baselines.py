@@ -22,6 +22,17 @@ def test_baseline_models_are_fixed():
     assert "paper MLP 3-5-3 (LM)" in names and "paper RBF (newrb, 20)" in names
 
 
+def test_the_box_predicted_in_blocks_is_each_model_s_own_prediction_to_the_bit():
+    # More rows than a block, the last block short; each model's predict on all rows at once
+    # (its library's code) is the reference.
+    rng = np.random.default_rng(3)
+    x, box = rng.uniform(0, 1, (400, 3)), rng.uniform(0, 1, (2 * bl._PREDICT_BLOCK + 37, 3))
+    y = np.column_stack([np.sin(3 * x[:, 0]) + x[:, 1], x[:, 1] * x[:, 2], np.cos(x.sum(axis=1))])
+    for name, model in baseline_models().items():
+        model.fit(x, y)
+        assert np.array_equal(bl._predict_by_blocks(model, box), model.predict(box)), name
+
+
 def test_compare_baselines_rejects_bad_training():
     with pytest.raises(ValueError, match="training='grid'"):
         compare_baselines("paper_fit", training="grid")

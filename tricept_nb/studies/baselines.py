@@ -93,6 +93,19 @@ def baseline_models(seed: int = 0) -> dict[str, object]:
     return models
 
 
+# Rows of the box predicted at once. Kernel ridge's ``predict`` forms the whole kernel matrix of
+# the rows against the 3 372 training rows: for the 20 000 poses of the box 540 MB, passed over
+# six times (1.4-1.8 s); in blocks of 2 000 rows each block's stays near the cache (0.3-0.45 s). Every
+# model's prediction of a row depends on that row alone, and each block's entries are computed
+# as the whole matrix's are: the same bits (tests/studies/test_baselines.py).
+_PREDICT_BLOCK = 2000
+
+
+def _predict_by_blocks(model, X: np.ndarray) -> np.ndarray:
+    # model.predict(X), _PREDICT_BLOCK rows at a time.
+    return np.concatenate([model.predict(X[i:i + _PREDICT_BLOCK]) for i in range(0, len(X), _PREDICT_BLOCK)])
+
+
 def compare_baselines(geometry_preset: str, seed: int = 0, n_box: int = 20000,
                       training: str = "trajectory") -> pd.DataFrame:
     """Test MSE (normalized units), max errors [mm] on the test rows and over the workspace box,
@@ -120,7 +133,7 @@ def compare_baselines(geometry_preset: str, seed: int = 0, n_box: int = 20000,
             start = time.perf_counter()
             pred = model.predict(split.x_test)
             predict_s = time.perf_counter() - start
-            box_pred = split.y_scaler.inverse_transform(model.predict(box_in))
+            box_pred = split.y_scaler.inverse_transform(_predict_by_blocks(model, box_in))
         err = split.y_test - pred
         rows.append({
             "model": name, "test MSE": float(np.mean(err**2)),
