@@ -74,8 +74,16 @@ endif
 # pip's editable install gets a second --quiet: pip 26 passes on setuptools' warning that it is
 # editable.
 VENV_PIP = { $(BIN)/python -m pip --version >/dev/null 2>&1 || $(BIN)/python -m ensurepip --default-pip >/dev/null; }
-GET_UV = $(PYTHON) -m pip --python $(BIN)/python install --quiet --disable-pip-version-check --no-compile uv==$(UV_VERSION) \
+# The uv binary is kept in the user's cache (beside the wheel test's environments), one per
+# version and machine type, and a fresh clone's venv takes a copy of it once it has run and
+# named this version: fetching it with pip takes about 3 s, most of it the download, which pip
+# repeats for each venv where it keeps no cache; the copy takes milliseconds (tests/test_install.py).
+UV_KEPT = "$${XDG_CACHE_HOME:-$$HOME/.cache}/tricept-nb/uv-$(UV_VERSION)-$$(uname -m)"
+FETCH_UV = $(PYTHON) -m pip --python $(BIN)/python install --quiet --disable-pip-version-check --no-compile uv==$(UV_VERSION) \
   || { $(VENV_PIP) && $(PIP_INSTALL) uv==$(UV_VERSION); }
+KEEP_UV = { { mkdir -p $(UV_KEPT) && cp $(BIN)/uv $(UV_KEPT)/uv.$$$$ && mv $(UV_KEPT)/uv.$$$$ $(UV_KEPT)/uv; } 2>/dev/null || true; }
+GET_UV = { $(UV_KEPT)/uv --version 2>/dev/null | grep -q "^uv $(UV_VERSION) " && cp $(UV_KEPT)/uv $(BIN)/uv; } \
+  || { $(FETCH_UV) && $(KEEP_UV); }
 $(STAMP): environment.txt constraints.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -c '' 2>/dev/null || { echo "need python3.13, 3.12 or 3.11 on PATH (or make PYTHON=...)"; exit 1; }
 	@case "$(INSTALLER)" in uv|pip) ;; *) echo "INSTALLER=$(INSTALLER): must be uv or pip"; exit 1;; esac
