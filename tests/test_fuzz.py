@@ -803,7 +803,7 @@ NO_INPUT = {
     "paper": {"CITATION", "DOI", "N_SAMPLES", "THETA_RANGE", "PSI_RANGE", "C_RANGE", "WORKSPACE", "TABLE1",
               "TABLE2", "TABLE_COLUMNS", "TABLE_ROWS", "GOAL_ERROR", "MLP", "RBF", "ERROR_FRACTIONS"},
     "paths": {"build_dir", "figures_dir", "data_dir", "PACKAGE_DIR", "ROOT"},
-    "rbf": {"RADBAS_HALF", "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS", "clear_candidate_cache"},
+    "rbf": {"RADBAS_HALF", "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"},
     "bench": {"LM_GRAM_TARGET"},
     "members": {"STARTS", "SEEDS", "TOLERANCE", "MEDIAN_TARGET_MM", "SCALINGS", "ROWS", "QUANTITIES", "MEMBERS_CSV",
                 "RUNS_CSV", "CHAPTERS_MEMBER", "PLATEAU_CLAIM"},

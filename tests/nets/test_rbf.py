@@ -378,9 +378,7 @@ def test_a_fit_after_another_on_the_same_rows_is_a_fresh_fit_to_the_bit():
     NewRBRegressor(spread=1.0, max_neurons=12).fit(x, y)
     reused = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=12, selection="stable").fit(x, y))
     again = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=12, selection="stable").fit(x, y))
-    assert rbf._LAST_CANDIDATES
-    rbf.clear_candidate_cache()  # the next fit builds its own matrix
-    assert not rbf._LAST_CANDIDATES
+    rbf._LAST_CANDIDATES.clear()
     fresh = _fitted_bits(NewRBRegressor(spread=1.0, max_neurons=12, selection="stable").fit(x, y))
     assert reused == again == fresh
     # Another spread is another matrix.

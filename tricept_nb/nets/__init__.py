@@ -13,8 +13,8 @@ __all__, __getattr__, __dir__ = attach(__name__, {
         "nguyen_widrow"
     ],
     "rbf": [
-        "CANDIDATES", "NEWRB_PARAMS", "NewRBRegressor", "RADBAS_HALF", "SELECTIONS", "SOLVERS", "clear_candidate_cache",
-        "radbas_design", "solve_output_layer"
+        "CANDIDATES", "NEWRB_PARAMS", "NewRBRegressor", "RADBAS_HALF", "SELECTIONS", "SOLVERS", "radbas_design",
+        "solve_output_layer"
     ],
     "scaled": [
         "RBF_FOLDED", "ScaledModel", "check_scaled", "free_variables", "mlp_single", "rbf_rounding_bound",

@@ -48,7 +48,7 @@ from ..validation import (
 )
 from .base import MultiOutputRegressor, check_predict_data
 
-__all__ = ["NewRBRegressor", "radbas_design", "solve_output_layer", "clear_candidate_cache", "RADBAS_HALF",
+__all__ = ["NewRBRegressor", "radbas_design", "solve_output_layer", "RADBAS_HALF",
            "CANDIDATES", "SELECTIONS", "SOLVERS", "NEWRB_PARAMS"]
 
 #: sqrt(−ln 0.5): radbas(RADBAS_HALF) = 0.5, MATLAB's bias factor 0.8326.
@@ -361,16 +361,6 @@ def _solved(design: np.ndarray, t: np.ndarray, solver: str) -> tuple[np.ndarray,
 #: The last candidate matrix built (its key, P, PP and Pᵀd), for a fit on the same rows with the
 #: same spread right after (the variants of one data set): copied, not recomputed, to the bit.
 _LAST_CANDIDATES: list = []
-
-
-def clear_candidate_cache() -> None:
-    """Forget the candidate matrix kept from the last fit, so that the next fit builds its own.
-
-    A fit right after one on the same rows with the same spread copies the kept matrix instead of
-    computing it again (the same bits). A timing of newrb's training from scratch clears it
-    before each timed fit.
-    """
-    _LAST_CANDIDATES.clear()
 
 
 def _candidates(rows: np.ndarray, spread: float, weight: np.ndarray, t_sum: np.ndarray
