@@ -15,24 +15,13 @@ from those below it (``tests/test_layers.py`` checks this on every run):
  6    :mod:`~tricept_nb.report`               the reproduction report and the README block
 ====  ======================================  ==================================================
 
-The names below are the package's front door: the robot (imported at once) and the estimators
-and the data set (imported when first used).
+The names below are the package's front door: the robot, the estimators and the data set, each
+imported when first used (``import tricept_nb`` imports no numpy: the kernel's launcher, which
+every notebook run starts, imports the package and nothing else of it).
 """
 
 from . import _moved
 from ._lazy import attach
-from .robot.geometry import PASSIVE_LEG_MODELS, PRESETS, TriceptGeometry, check_passive_leg
-from .robot.kinematics import (
-    ANGLE_LIMIT,
-    ForwardKinematicsResult,
-    check_leg_lengths,
-    check_poses,
-    forward_kinematics,
-    inverse_kinematics,
-    jacobian,
-    joint_positions,
-    rotation_from_angles,
-)
 
 _moved.install()
 
@@ -50,7 +39,6 @@ __all__ = [
     "jacobian",
     "joint_positions",
     "rotation_from_angles",
-    # imported when first used:
     "LMRegressor",
     "NewRBRegressor",
     "make_dataset",
@@ -59,6 +47,10 @@ __all__ = [
     "write_dataset",
 ]
 _, __getattr__, _dir = attach(__name__, {
+    "robot.geometry": ["PASSIVE_LEG_MODELS", "PRESETS", "TriceptGeometry", "check_passive_leg"],
+    "robot.kinematics": ["ANGLE_LIMIT", "ForwardKinematicsResult", "check_leg_lengths", "check_poses",
+                         "forward_kinematics", "inverse_kinematics", "jacobian", "joint_positions",
+                         "rotation_from_angles"],
     "nets.mlp": ["LMRegressor"],
     "nets.rbf": ["NewRBRegressor"],
     "paper.data": ["make_dataset", "read_dataset", "write_dataset"],

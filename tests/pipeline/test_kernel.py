@@ -97,7 +97,8 @@ SERVED = textwrap.dedent(r'''
     probe = ("import os, sys, json\n"
              "print(json.dumps({'parent': os.getppid(), 'cwd': os.getcwd(), 'probe': os.environ.get('PROBE'),"
              " 'sid': os.getsid(0) == os.getpid(), 'sum': sum(i * i for i in range(1000)),"
-             " 'numpy': float(__import__('numpy').linalg.norm([3.0, 4.0]))}))")
+             " 'numpy': float(__import__('numpy').linalg.norm([3.0, 4.0])),"
+             " 'frozen': __import__('gc').get_freeze_count()}))")
 
     def probed(name, env=None):
         path = notebook(name, probe)
@@ -209,13 +210,15 @@ def test_a_served_kernel_is_forked_by_the_server_with_the_requesters_folder_and_
     assert run["probe"] == "from the requester"
     assert run["sid"]  # a session of its own, as Jupyter starts a kernel
     assert run["sum"] == sum(i * i for i in range(1000)) and run["numpy"] == 5.0
+    # What the server imported is kept out of the kernel's garbage collections.
+    assert run["frozen"] > 100_000
 
 
 def test_a_request_from_another_numeric_environment_starts_its_own_kernel(served):
     # OPENBLAS_CORETYPE acts when numpy is imported: the server's numpy was imported without it.
     run = served["other_env"]
     assert run["parent"] != served["server"]
-    assert run["numpy"] == 5.0
+    assert run["numpy"] == 5.0 and run["frozen"] == 0
 
 
 def test_a_served_kernel_runs_its_exit_handlers(served):
@@ -317,3 +320,15 @@ def test_serve_returns_the_commands_status_and_needs_a_command():
     assert done.returncode == 3
     with pytest.raises(ValueError, match="no command"):
         kernel.serve([])
+
+
+def test_the_kernels_launcher_imports_no_numpy():
+    # The kernelspec's command (python -m tricept_nb.pipeline.kernel) starts for every kernel and
+    # every chapter's run, to hand the request to the server: the package's front door is lazy.
+    code = ("import sys, tricept_nb.pipeline.kernel, tricept_nb.pipeline.run\n"
+            "print(sorted(m for m in ('numpy', 'pandas', 'tricept_nb.robot') if m in sys.modules))\n"
+            "import tricept_nb as tn\n"
+            "print(tn.TriceptGeometry.__module__, tn.inverse_kinematics.__module__, 'PRESETS' in dir(tn))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split("\n")
+    assert out[0] == "[]"
+    assert out[1] == "tricept_nb.robot.geometry tricept_nb.robot.kinematics True"

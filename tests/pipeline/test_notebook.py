@@ -185,3 +185,69 @@ def test_cli_makes_the_output_folder(tiny_notebook, tmp_path):
     out = tmp_path / "not" / "yet" / "o.ipynb"
     assert main([str(tiny_notebook), str(out), "-p", "seed", "2"]) == 0
     assert out.is_file()
+
+
+class _Channel:
+    # A channel that hands out its scripted messages (Empty where the script says None) and
+    # records the timeout of each read.
+    def __init__(self, script, log, name):
+        self.script, self.log, self.name = list(script), log, name
+
+    async def get_msg(self, timeout=None):
+        from queue import Empty
+
+        self.log.append((self.name, timeout))
+        msg = self.script.pop(0) if self.script else None
+        if msg is None:
+            raise Empty
+        return msg
+
+    async def msg_ready(self):
+        return bool(self.script) and self.script[0] is not None
+
+
+def test_a_new_kernel_is_ready_without_an_idle_wait(monkeypatch):
+    import asyncio
+
+    from tricept_nb.pipeline import notebook
+
+    client_class = notebook._patient_kernel_manager().client_factory.default_value
+    log = []
+    client = client_class.__new__(client_class)
+    reply = {"msg_type": "kernel_info_reply", "content": {}}
+    # The first reply comes before IOPub is connected (no IOPub message): the kernel is asked
+    # again. Then two messages wait on IOPub: one proves it connected, the other is taken.
+    monkeypatch.setattr(client_class, "shell_channel", _Channel([reply, reply], log, "shell"), raising=False)
+    monkeypatch.setattr(client_class, "iopub_channel", _Channel([None, {"msg_type": "status"}, {"msg_type": "stream"}],
+                                                                log, "iopub"), raising=False)
+    monkeypatch.setattr(client_class, "kernel_info", lambda self: log.append(("kernel_info", None)))
+
+    async def is_alive(self):
+        return True
+
+    monkeypatch.setattr(client_class, "_async_is_alive", is_alive, raising=False)
+    handled = []
+    monkeypatch.setattr(client_class, "_handle_kernel_info_reply", lambda self, msg: handled.append(msg))
+    asyncio.run(client.wait_for_ready(timeout=5))
+    assert handled == [reply]
+    assert log == [("kernel_info", None), ("shell", 1), ("iopub", 0.2),
+                   ("kernel_info", None), ("shell", 1), ("iopub", 0.2),
+                   ("iopub", 0)]  # what was left is taken at once: no read waits for nothing to come
+
+
+def test_the_manager_looks_for_the_kernels_exit_often(monkeypatch):
+    import asyncio
+
+    from tricept_nb.pipeline import notebook
+
+    manager = notebook._patient_kernel_manager()(kernel_name="python3")
+    alive, naps = [True, True, False], []
+
+    async def is_alive(self):
+        return alive.pop(0)
+
+    monkeypatch.setattr(type(manager), "is_alive", is_alive)
+    real_sleep = asyncio.sleep
+    monkeypatch.setattr(asyncio, "sleep", lambda s, *a: naps.append(s) or real_sleep(0, *a))
+    asyncio.run(manager._async_wait(pollinterval=0.1))  # as finish_shutdown calls it
+    assert naps == [notebook.EXIT_POLL_S] * 2 and notebook.EXIT_POLL_S <= 0.01

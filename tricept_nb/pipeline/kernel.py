@@ -29,6 +29,11 @@ only requests whose interpreter, interpreter flags, import-relevant environment 
 that starts with one of :data:`IMPORT_ENVIRONMENT`: the numeric emulations, ``PYTHON*``,
 ``TRICEPT_*``, ...) and package sources are the ones it imported under, and refuses any other;
 a refused request, or one without a server, starts the kernel in the requesting process as usual.
+What the server imported is moved out of the garbage collector's reach (``gc.freeze``) before it
+forks: a kernel's collections (IPython runs a full one as the kernel exits: 0.2 s of a core over
+the imported heap, in every kernel) pass over the kernel's own objects alone, and leave the
+pages it shares with the server unwritten. A kernel that ends wakes the server at once
+(``SIGCHLD``), so that its requester learns of it then, not at the server's next look.
 A forked kernel ends as any process does (its threads joined, every exit handler run, its
 streams flushed) but without tearing down the server's modules (0.6-0.8 s of a core saved).
 
@@ -56,6 +61,7 @@ before it exited. The kernel of :func:`kernel_app` ends and reaps them first
 from __future__ import annotations
 
 import atexit
+import gc
 import json
 import os
 import select
@@ -368,9 +374,10 @@ def _fork_kernel(conn: socket.socket, lines: _Lines, request: dict, listener: so
     # The kernel: a session of its own (as Jupyter starts one: a Ctrl-C at the terminal is not
     # an interrupt), the requester's streams, folder and environment, default signal handling.
     os.setsid()
+    signal.set_wakeup_fd(-1)
     listener.close()
     for other in others:
-        other.close()
+        os.close(other) if isinstance(other, int) else other.close()
     signal.signal(signal.SIGINT, signal.default_int_handler)
     for signum in (signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGCHLD):
         signal.signal(signum, signal.SIG_DFL)
@@ -417,6 +424,12 @@ def serve(command: list[str]) -> int:
     listener.listen(64)
     imported_under = _import_environment(os.environ)
     me = os.getpid()
+    # A child that ends (a kernel, the command) wakes the loop at once: its requester learns of
+    # it then, not at the loop's next look (0.1 s later, in every kernel's shutdown).
+    woken, wake = os.pipe()
+    os.set_blocking(wake, False)
+    signal.signal(signal.SIGCHLD, lambda *_: None)
+    signal.set_wakeup_fd(wake)
     proc = subprocess.Popen(command, env={**os.environ, SERVER_ENV: address})
     # Ctrl-C reaches the command, which stops; the server stops when it has.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -426,8 +439,10 @@ def serve(command: list[str]) -> int:
     kernels: dict[int, socket.socket] = {}
     try:
         while proc.poll() is None:
-            ready, _, _ = select.select([listener], [], [], 0.1)
-            if ready:
+            ready, _, _ = select.select([listener, woken], [], [], 0.1)
+            if woken in ready:
+                os.read(woken, 1 << 10)
+            if listener in ready:
                 conn, _ = listener.accept()
                 lines = _Lines(conn)
                 try:
@@ -435,6 +450,10 @@ def serve(command: list[str]) -> int:
                     if fingerprint is None:
                         fingerprint = code_fingerprint()
                         _preload()
+                        # What it imported is never garbage: collections in the kernels (IPython
+                        # runs one as a kernel exits, 0.2 s of a core over the imported heap)
+                        # pass over what they made, and leave the shared pages unwritten.
+                        gc.freeze()
                         # A process with threads cannot fork safely (a multithreaded BLAS, say).
                         forkable = _os_threads() == 1
                     reason = "the server has threads" if not forkable else (
@@ -443,7 +462,7 @@ def serve(command: list[str]) -> int:
                         _send(conn, {"refused": reason})
                         conn.close()
                     else:
-                        pid = _fork_kernel(conn, lines, request, listener, kernels.values())
+                        pid = _fork_kernel(conn, lines, request, listener, [*kernels.values(), woken, wake])
                         kernels[pid] = conn
                         _send(conn, {"pid": pid})
                 except (OSError, ValueError, KeyError, TypeError):  # a requester gone, or not one
@@ -471,6 +490,10 @@ def serve(command: list[str]) -> int:
                     pass
                 conn.close()
             listener.close()
+            signal.set_wakeup_fd(-1)
+            signal.signal(signal.SIGCHLD, signal.SIG_DFL)
+            os.close(woken)
+            os.close(wake)
             shutil.rmtree(folder, ignore_errors=True)  # it holds the socket alone
     return proc.wait()
 

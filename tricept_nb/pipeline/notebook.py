@@ -100,12 +100,75 @@ def run_notebook(path: str | Path, output: str | Path, parameters: dict | None =
 KERNEL_EXIT_S = 120.0
 
 
-def _patient_kernel_manager():
-    # nbclient's kernel manager (the asynchronous one), waiting KERNEL_EXIT_S for the kernel to exit.
-    from jupyter_client.manager import AsyncKernelManager
-    from traitlets import Float
+#: Seconds between two looks at a kernel that has been asked to exit (jupyter_client looks every 0.1 s).
+EXIT_POLL_S = 0.01
 
-    return type("PatientKernelManager", (AsyncKernelManager,), {"shutdown_wait_time": Float(KERNEL_EXIT_S, config=True)})
+
+def _patient_kernel_manager():
+    # nbclient's kernel manager (the asynchronous one), waiting KERNEL_EXIT_S for the kernel to
+    # exit and looking every EXIT_POLL_S whether it has; its clients wait for a kernel as
+    # _prompt_client does.
+    import asyncio
+
+    from jupyter_client.manager import AsyncKernelManager
+    from traitlets import Float, Type
+
+    async def wait(self, pollinterval: float = 0.1) -> None:
+        # The library's wait (it polls until the kernel is gone; its callers time it out), more often.
+        while await self.is_alive():
+            await asyncio.sleep(min(pollinterval, EXIT_POLL_S))
+
+    return type("PatientKernelManager", (AsyncKernelManager,), {
+        "shutdown_wait_time": Float(KERNEL_EXIT_S, config=True),
+        "client_factory": Type(_prompt_client(), klass="jupyter_client.asynchronous.AsyncKernelClient", config=True),
+        "_async_wait": wait,
+    })
+
+
+_CLIENT = []
+
+
+def _prompt_client():
+    # jupyter_client's asynchronous client, whose wait for a new kernel ends when the kernel has
+    # answered kernel_info and an IOPub message has arrived (IOPub is connected), as the library's
+    # does, and then takes what IOPub holds without waiting. The library's then reads IOPub until
+    # 0.2 s pass without a message: 0.2 s of every run idle. nbclient reads only the IOPub
+    # messages of the requests it sends, so nothing read or left there reaches a notebook.
+    if not _CLIENT:
+        import time
+        from queue import Empty
+
+        from jupyter_client.asynchronous import AsyncKernelClient
+
+        class PromptKernelClient(AsyncKernelClient):
+            """An asynchronous kernel client whose ``wait_for_ready`` does not idle at its end."""
+
+            async def wait_for_ready(self, timeout: float | None = None) -> None:
+                deadline = time.monotonic() + (math.inf if timeout is None else timeout)
+                while True:
+                    self.kernel_info()
+                    try:
+                        msg = await self.shell_channel.get_msg(timeout=1)
+                    except Empty:
+                        pass
+                    else:
+                        if msg["msg_type"] == "kernel_info_reply":
+                            try:
+                                await self.iopub_channel.get_msg(timeout=0.2)
+                            except Empty:  # IOPub not connected yet: ask again
+                                pass
+                            else:
+                                self._handle_kernel_info_reply(msg)
+                                break
+                    if not await self._async_is_alive():
+                        raise RuntimeError("Kernel died before replying to kernel_info")
+                    if time.monotonic() > deadline:
+                        raise RuntimeError(f"Kernel didn't respond in {timeout:.0f} seconds")
+                while await self.iopub_channel.msg_ready():
+                    await self.iopub_channel.get_msg(timeout=0)
+
+        _CLIENT.append(PromptKernelClient)
+    return _CLIENT[0]
 
 
 def _is_check_cell(output, index: int) -> bool:
