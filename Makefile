@@ -248,10 +248,13 @@ test-book-checks: install
 	@$(ONCE) book-checks --input book/_build/html -- $(BOOK_CHECKS)
 	$(call end,book-checks)
 
+# Without a Chromium, browser-check's message. Named through a variable: a recipe line that names
+# $(MAKE) itself runs even under make -n, and would run the check.
+BROWSER_CHECK_ALONE = $(MAKE) --no-print-directory browser-check
 test-browser-check: install
 	$(call begin,browser)
 	@$(if $(CHROMIUM),CHROMIUM="$(CHROMIUM)" $(ONCE) browser --input book/_build/html --stat $(CHROMIUM) -- $(BROWSER_CHECK),\
-	  $(MAKE) --no-print-directory browser-check)
+	  $(BROWSER_CHECK_ALONE))
 	$(call end,browser)
 
 # The built book's HTML (tests/book_checks.py), beside the browser check below.
