@@ -225,7 +225,7 @@ def test_a_new_kernel_is_ready_without_an_idle_wait(monkeypatch):
     async def is_alive(self):
         return True
 
-    monkeypatch.setattr(client_class, "_async_is_alive", is_alive, raising=False)
+    monkeypatch.setattr(client_class, "is_alive", is_alive)
     handled = []
     monkeypatch.setattr(client_class, "_handle_kernel_info_reply", lambda self, msg: handled.append(msg))
     asyncio.run(client.wait_for_ready(timeout=5))

@@ -365,7 +365,7 @@ def _refusal(request: dict, imported_under: dict, fingerprint: str) -> str | Non
     return None
 
 
-def _fork_kernel(conn: socket.socket, lines: _Lines, request: dict, listener: socket.socket, others) -> int:
+def _fork_kernel(conn: socket.socket, lines: _Lines, request: dict, listener: socket.socket, others, fds) -> int:
     sys.stdout.flush()
     sys.stderr.flush()
     pid = os.fork()
@@ -377,7 +377,9 @@ def _fork_kernel(conn: socket.socket, lines: _Lines, request: dict, listener: so
     signal.set_wakeup_fd(-1)
     listener.close()
     for other in others:
-        os.close(other) if isinstance(other, int) else other.close()
+        other.close()
+    for fd in fds:
+        os.close(fd)
     signal.signal(signal.SIGINT, signal.default_int_handler)
     for signum in (signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGCHLD):
         signal.signal(signum, signal.SIG_DFL)
@@ -462,7 +464,7 @@ def serve(command: list[str]) -> int:
                         _send(conn, {"refused": reason})
                         conn.close()
                     else:
-                        pid = _fork_kernel(conn, lines, request, listener, [*kernels.values(), woken, wake])
+                        pid = _fork_kernel(conn, lines, request, listener, kernels.values(), (woken, wake))
                         kernels[pid] = conn
                         _send(conn, {"pid": pid})
                 except (OSError, ValueError, KeyError, TypeError):  # a requester gone, or not one

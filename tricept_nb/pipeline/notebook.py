@@ -9,6 +9,7 @@ after its parameters cell with the package's one set of checks (:mod:`tricept_nb
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 
@@ -104,6 +105,7 @@ KERNEL_EXIT_S = 120.0
 EXIT_POLL_S = 0.01
 
 
+@functools.cache
 def _patient_kernel_manager():
     # nbclient's kernel manager (the asynchronous one), waiting KERNEL_EXIT_S for the kernel to
     # exit and looking every EXIT_POLL_S whether it has; its clients wait for a kernel as
@@ -125,50 +127,46 @@ def _patient_kernel_manager():
     })
 
 
-_CLIENT = []
-
-
+@functools.cache
 def _prompt_client():
     # jupyter_client's asynchronous client, whose wait for a new kernel ends when the kernel has
     # answered kernel_info and an IOPub message has arrived (IOPub is connected), as the library's
     # does, and then takes what IOPub holds without waiting. The library's then reads IOPub until
     # 0.2 s pass without a message: 0.2 s of every run idle. nbclient reads only the IOPub
     # messages of the requests it sends, so nothing read or left there reaches a notebook.
-    if not _CLIENT:
-        import time
-        from queue import Empty
+    import time
+    from queue import Empty
 
-        from jupyter_client.asynchronous import AsyncKernelClient
+    from jupyter_client.asynchronous import AsyncKernelClient
 
-        class PromptKernelClient(AsyncKernelClient):
-            """An asynchronous kernel client whose ``wait_for_ready`` does not idle at its end."""
+    class PromptKernelClient(AsyncKernelClient):
+        """An asynchronous kernel client whose ``wait_for_ready`` does not idle at its end."""
 
-            async def wait_for_ready(self, timeout: float | None = None) -> None:
-                deadline = time.monotonic() + (math.inf if timeout is None else timeout)
-                while True:
-                    self.kernel_info()
-                    try:
-                        msg = await self.shell_channel.get_msg(timeout=1)
-                    except Empty:
-                        pass
-                    else:
-                        if msg["msg_type"] == "kernel_info_reply":
-                            try:
-                                await self.iopub_channel.get_msg(timeout=0.2)
-                            except Empty:  # IOPub not connected yet: ask again
-                                pass
-                            else:
-                                self._handle_kernel_info_reply(msg)
-                                break
-                    if not await self._async_is_alive():
-                        raise RuntimeError("Kernel died before replying to kernel_info")
-                    if time.monotonic() > deadline:
-                        raise RuntimeError(f"Kernel didn't respond in {timeout:.0f} seconds")
-                while await self.iopub_channel.msg_ready():
-                    await self.iopub_channel.get_msg(timeout=0)
+        async def wait_for_ready(self, timeout: float | None = None) -> None:
+            deadline = time.monotonic() + (math.inf if timeout is None else timeout)
+            while True:
+                self.kernel_info()
+                try:
+                    msg = await self.shell_channel.get_msg(timeout=1)
+                except Empty:
+                    pass
+                else:
+                    if msg["msg_type"] == "kernel_info_reply":
+                        try:
+                            await self.iopub_channel.get_msg(timeout=0.2)
+                        except Empty:  # IOPub not connected yet: ask again
+                            pass
+                        else:
+                            self._handle_kernel_info_reply(msg)
+                            break
+                if not await self.is_alive():
+                    raise RuntimeError("Kernel died before replying to kernel_info")
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"Kernel didn't respond in {timeout:.0f} seconds")
+            while await self.iopub_channel.msg_ready():
+                await self.iopub_channel.get_msg(timeout=0)
 
-        _CLIENT.append(PromptKernelClient)
-    return _CLIENT[0]
+    return PromptKernelClient
 
 
 def _is_check_cell(output, index: int) -> bool:
